@@ -1,0 +1,2 @@
+//! Estimation: Savitzky–Golay derivatives and rolling weighted least squares
+//! (in progress).

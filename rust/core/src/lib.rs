@@ -1,0 +1,16 @@
+//! # segreplay (core)
+//!
+//! Programming robot contact tasks by demonstration, without Python: the
+//! numerics (batched 3×3 SVD, rolling weighted least squares, impedance
+//! estimation). The Python package `segreplay` is a thin binding over this
+//! crate; a real-time loop in Rust can use it directly.
+//!
+//! Conventions (SI units, base frame z up, `f` is the force the tool exerts
+//! on the environment) are those of `DESIGN.md`.
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod estimation;
+pub mod linalg;
+
+pub use error::{CoreError, Result};

@@ -1,0 +1,58 @@
+//! svd3 regressions: one case per bug found, each named for what broke.
+
+use segreplay::linalg::{svd3, svd3_batch};
+
+/// Found by hypothesis: entries ~1e-162 beside a 1 underflow in the Givens
+/// QR (`a² + b² = 0`), the rotation was skipped and R₁₁ stayed negative,
+/// giving σ₁ = −1.4e-162.
+#[test]
+fn underflowing_column_gives_non_negative_sigma() {
+    let t = -1.363_923_11e-162;
+    let a = [[1.0, t, t], [t, t, t], [t, t, t]];
+    let d = svd3(&a);
+    assert!(d.s.iter().all(|&s| s >= 0.0), "{:?}", d.s);
+    let flat: Vec<f64> = (0..8).flat_map(|_| a.iter().flatten().copied()).collect();
+    let (mut u, mut s, mut vt) = (vec![0.0; 72], vec![0.0; 24], vec![0.0; 72]);
+    svd3_batch(&flat, &mut u, &mut s, &mut vt).unwrap();
+    assert!(s.iter().all(|&x| x >= 0.0), "{s:?}");
+}
+
+/// The first Jacobi angle formula lost the sign of γ (`copysign` of 2γ onto
+/// sgn(d) instead of multiplying), rotating the wrong way on ~half of all
+/// random matrices.
+#[test]
+fn rotation_sign_follows_the_inner_product() {
+    let a = [[0.133, -0.111, 0.755], [0.492, -0.111, 0.046], [0.3, 0.7, -0.2]];
+    let d = svd3(&a);
+    for r in 0..3 {
+        for c in 0..3 {
+            let rec: f64 = (0..3).map(|k| d.u[r][k] * d.s[k] * d.vt[k][c]).sum();
+            assert!((rec - a[r][c]).abs() < 1e-14, "({r},{c}) {rec} vs {}", a[r][c]);
+        }
+    }
+}
+
+/// Forming AᵀA squared the conditioning: σ = (1, 1e-9, 0) left a 3e-10
+/// reconstruction error. One-sided Jacobi on A keeps it at rounding level.
+#[test]
+fn graded_singular_values_reconstruct() {
+    let (c, s) = (0.6f64, 0.8f64);
+    // A = R diag(1, 1e-9, 0) Qᵀ with simple rotations R (about z), Q (about x).
+    let rz = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
+    let qx = [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]];
+    let sv = [1.0, 1e-9, 0.0];
+    let mut a = [[0.0; 3]; 3];
+    for r in 0..3 {
+        for col in 0..3 {
+            a[r][col] = (0..3).map(|k| rz[r][k] * sv[k] * qx[col][k]).sum();
+        }
+    }
+    let d = svd3(&a);
+    assert!((d.s[1] - 1e-9).abs() < 1e-15 * 1.0, "{:?}", d.s);
+    for r in 0..3 {
+        for col in 0..3 {
+            let rec: f64 = (0..3).map(|k| d.u[r][k] * d.s[k] * d.vt[k][col]).sum();
+            assert!((rec - a[r][col]).abs() < 1e-15);
+        }
+    }
+}

@@ -1,0 +1,106 @@
+//! All conversions between Python and the core: NumPy arrays in (checked
+//! for dtype and shape, made contiguous), NumPy arrays out, and the mapping
+//! of [`CoreError`] onto the `segreplay.errors` exception tree.
+
+use numpy::ndarray::{ArrayD, IxDyn};
+use numpy::{IntoPyArray, PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyType;
+use segreplay::CoreError;
+
+static DATA_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+/// The Python exception for a core error: `segreplay.errors.DataError`
+/// (a `SegreplayError` and a `ValueError`) with `field` and `index` set.
+pub fn core_err(py: Python<'_>, e: CoreError) -> PyErr {
+    let (field, index) = match &e {
+        CoreError::Data { field, index, .. } => (field.clone(), *index),
+        CoreError::Shape { field, .. } => (field.clone(), None),
+    };
+    data_error(py, e.to_string(), &field, index)
+}
+
+/// A `segreplay.errors.DataError(message, field=…, index=…)`.
+pub fn data_error(py: Python<'_>, message: String, field: &str, index: Option<usize>) -> PyErr {
+    match DATA_ERROR.import(py, "segreplay.errors", "DataError") {
+        Ok(cls) => match cls.call1((message.clone(), field, index)) {
+            Ok(inst) => PyErr::from_value(inst),
+            Err(e) => e,
+        },
+        // Only if the package is broken: still a ValueError with the message.
+        Err(_) => PyValueError::new_err(message),
+    }
+}
+
+/// Extension: `result.map_err(|e| core_err(py, e))` as `result.py(py)`.
+pub trait IntoPyResult<T> {
+    /// Converts a core result into a Python result.
+    fn py(self, py: Python<'_>) -> PyResult<T>;
+}
+
+impl<T> IntoPyResult<T> for Result<T, CoreError> {
+    fn py(self, py: Python<'_>) -> PyResult<T> {
+        self.map_err(|e| core_err(py, e))
+    }
+}
+
+/// A float64 array argument, owned as a contiguous row-major `Vec` with its
+/// shape (strided or non-contiguous inputs are copied in logical order).
+pub struct F64Array {
+    /// The values, row-major.
+    pub data: Vec<f64>,
+    /// The shape.
+    pub shape: Vec<usize>,
+}
+
+/// `(3,)`, `(4,3,3)`: a shape as NumPy prints it.
+pub fn shape_str(shape: &[usize]) -> String {
+    let inner: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
+    if inner.len() == 1 {
+        format!("({},)", inner[0])
+    } else {
+        format!("({})", inner.join(","))
+    }
+}
+
+/// Extracts `obj` as a float64 array named `field`, or raises a `DataError`
+/// that names the field and what was received.
+pub fn f64_array(py: Python<'_>, obj: &Bound<'_, PyAny>, field: &str) -> PyResult<F64Array> {
+    let arr: PyReadonlyArrayDyn<'_, f64> = match obj.extract() {
+        Ok(a) => a,
+        Err(_) => {
+            let got = match obj.getattr("dtype") {
+                Ok(dt) => format!("an array of dtype {}", dt.str().map(|s| s.to_string()).unwrap_or_default()),
+                Err(_) => format!("{}", obj.get_type().name().map(|s| s.to_string()).unwrap_or_default()),
+            };
+            return Err(data_error(py, format!("{field}: expected a float64 array, got {got}"), field, None));
+        }
+    };
+    let shape = arr.shape().to_vec();
+    // `as_slice` is memory order, which is the logical order only when C-contiguous.
+    let data = match arr.as_slice() {
+        Ok(s) if arr.is_c_contiguous() => s.to_vec(),
+        _ => arr.as_array().iter().copied().collect(),
+    };
+    Ok(F64Array { data, shape })
+}
+
+/// Checks that `a` has `ndim` dimensions and the given trailing sizes
+/// (`None` = any), naming the expected form `expected` in the error.
+pub fn check_shape(py: Python<'_>, a: &F64Array, field: &str, dims: &[Option<usize>], expected: &str) -> PyResult<()> {
+    let ok = a.shape.len() == dims.len() && a.shape.iter().zip(dims).all(|(s, d)| d.is_none_or(|d| d == *s));
+    if ok {
+        Ok(())
+    } else {
+        Err(data_error(py, format!("{field}: expected {expected} float64, got {}", shape_str(&a.shape)), field, None))
+    }
+}
+
+/// A NumPy array of the given shape from row-major values.
+pub fn to_numpy<'py>(py: Python<'py>, data: Vec<f64>, shape: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let arr = ArrayD::from_shape_vec(IxDyn(shape), data)
+        .map_err(|e| PyValueError::new_err(format!("internal shape error: {e}")))?;
+    Ok(arr.into_pyarray(py))
+}

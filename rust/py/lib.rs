@@ -1,0 +1,21 @@
+//! `segreplay._core`: the thin pyo3 layer over the `segreplay` core crate.
+//!
+//! One file per concept (`linalg`, `estimation`); every array and error
+//! conversion lives in [`conv`]. Each entry point checks its input there,
+//! releases the GIL for the numerics and returns NumPy arrays. The public,
+//! typed API is the Python package `segreplay`, which wraps these.
+
+mod conv;
+mod estimation;
+mod linalg;
+
+use pyo3::prelude::*;
+
+/// The compiled core of segreplay (private: use the `segreplay` package).
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    linalg::register(m)?;
+    estimation::register(m)?;
+    Ok(())
+}
