@@ -50,7 +50,17 @@ def test_random(rng: np.random.Generator) -> None:
 
 @pytest.mark.parametrize(
     "sv",
-    [[0, 0, 0], [1, 0, 0], [2, 0.5, 0], [1, 1e-9, 0], [3, 3, 0], [1, 1, 1], [2, 1, 1], [2, 2, 1], [1, 1, 1e-12]],
+    [
+        [0, 0, 0],
+        [1, 0, 0],
+        [2, 0.5, 0],
+        [1, 1e-9, 0],
+        [3, 3, 0],
+        [1, 1, 1],
+        [2, 1, 1],
+        [2, 2, 1],
+        [1, 1, 1e-12],
+    ],
 )
 def test_rank_deficient_and_repeated(rng: np.random.Generator, sv: list[float]) -> None:
     s = np.tile(np.asarray(sv, dtype=float), (2001, 1))
@@ -78,7 +88,7 @@ def test_matches_numpy_conventions(rng: np.random.Generator) -> None:
     _, s_np, _ = np.linalg.svd(a)
     assert u.shape == (2, 5, 3, 3) and s.shape == (2, 5, 3) and vt.shape == (2, 5, 3, 3)
     np.testing.assert_allclose(s, s_np, rtol=0, atol=1e-12 * np.abs(a).max())
-    u1, s1, vt1 = sr.svd3(a[0, 0])
+    u1, s1, _ = sr.svd3(a[0, 0])
     assert u1.shape == (3, 3) and s1.shape == (3,)
     empty = sr.svd3(np.zeros((0, 3, 3)))
     assert empty[0].shape == (0, 3, 3) and empty[1].shape == (0, 3)
@@ -89,10 +99,14 @@ def test_any_strides_and_dtypes(rng: np.random.Generator) -> None:
     view = big[::3, 1:4, ::2]  # non-contiguous (14, 3, 3)
     assert not view.flags.c_contiguous
     _, s, _ = sr.svd3(view)
-    np.testing.assert_allclose(s, np.linalg.svd(view, compute_uv=False), rtol=0, atol=1e-12 * np.abs(view).max())
+    np.testing.assert_allclose(
+        s, np.linalg.svd(view, compute_uv=False), rtol=0, atol=1e-12 * np.abs(view).max()
+    )
     assert_valid_svd(np.asfortranarray(rng.standard_normal((7, 3, 3))))
     _, s_int, _ = sr.svd3(np.arange(9).reshape(3, 3))
-    np.testing.assert_allclose(s_int, np.linalg.svd(np.arange(9.0).reshape(3, 3), compute_uv=False), atol=1e-12)
+    np.testing.assert_allclose(
+        s_int, np.linalg.svd(np.arange(9.0).reshape(3, 3), compute_uv=False), atol=1e-12
+    )
     _, s_list, _ = sr.svd3([[1, 0, 0], [0, 2, 0], [0, 0, 3]])
     np.testing.assert_allclose(s_list, [3, 2, 1])
 

@@ -3,7 +3,7 @@
 //! of [`CoreError`] onto the `segreplay.errors` exception tree.
 
 use numpy::ndarray::{ArrayD, IxDyn};
-use numpy::{IntoPyArray, PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{Element, IntoPyArray, PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -46,13 +46,63 @@ impl<T> IntoPyResult<T> for Result<T, CoreError> {
     }
 }
 
-/// A float64 array argument, owned as a contiguous row-major `Vec` with its
-/// shape (strided or non-contiguous inputs are copied in logical order).
-pub struct F64Array {
+/// A float64 array argument as a row-major slice with its shape: C-contiguous
+/// inputs are borrowed from NumPy (no copy), others copied in logical order.
+pub struct F64Array<'py> {
     /// The values, row-major.
-    pub data: Vec<f64>,
+    pub data: ArrayData<'py>,
     /// The shape.
     pub shape: Vec<usize>,
+}
+
+/// The storage of an [`F64Array`].
+pub enum ArrayData<'py> {
+    /// Borrowed from a C-contiguous NumPy array (kept alive and read-only).
+    Borrowed(PyReadonlyArrayDyn<'py, f64>),
+    /// Copied from a strided array.
+    Owned(Vec<f64>),
+}
+
+impl std::ops::Deref for ArrayData<'_> {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        match self {
+            // A Borrowed array was checked C-contiguous, so as_slice succeeds.
+            ArrayData::Borrowed(a) => a.as_slice().unwrap_or(&[]),
+            ArrayData::Owned(v) => v,
+        }
+    }
+}
+
+/// Extracts `obj` as a float64 array named `field`, or raises a `DataError`
+/// that names the field and what was received.
+pub fn f64_array<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, field: &str) -> PyResult<F64Array<'py>> {
+    let arr: PyReadonlyArrayDyn<'py, f64> = match obj.extract() {
+        Ok(a) => a,
+        Err(_) => {
+            let got = match obj.getattr("dtype") {
+                Ok(dt) => format!(
+                    "an array of dtype {}",
+                    dt.str().map(|s| s.to_string()).unwrap_or_default()
+                ),
+                Err(_) => format!("{}", obj.get_type().name().map(|s| s.to_string()).unwrap_or_default()),
+            };
+            return Err(data_error(
+                py,
+                format!("{field}: expected a float64 array, got {got}"),
+                field,
+                None,
+            ));
+        }
+    };
+    let shape = arr.shape().to_vec();
+    // `as_slice` is memory order, which is the logical order only when C-contiguous.
+    let data = if arr.is_c_contiguous() && arr.as_slice().is_ok() {
+        ArrayData::Borrowed(arr)
+    } else {
+        ArrayData::Owned(arr.as_array().iter().copied().collect())
+    };
+    Ok(F64Array { data, shape })
 }
 
 /// `(3,)`, `(4,3,3)`: a shape as NumPy prints it.
@@ -65,28 +115,6 @@ pub fn shape_str(shape: &[usize]) -> String {
     }
 }
 
-/// Extracts `obj` as a float64 array named `field`, or raises a `DataError`
-/// that names the field and what was received.
-pub fn f64_array(py: Python<'_>, obj: &Bound<'_, PyAny>, field: &str) -> PyResult<F64Array> {
-    let arr: PyReadonlyArrayDyn<'_, f64> = match obj.extract() {
-        Ok(a) => a,
-        Err(_) => {
-            let got = match obj.getattr("dtype") {
-                Ok(dt) => format!("an array of dtype {}", dt.str().map(|s| s.to_string()).unwrap_or_default()),
-                Err(_) => format!("{}", obj.get_type().name().map(|s| s.to_string()).unwrap_or_default()),
-            };
-            return Err(data_error(py, format!("{field}: expected a float64 array, got {got}"), field, None));
-        }
-    };
-    let shape = arr.shape().to_vec();
-    // `as_slice` is memory order, which is the logical order only when C-contiguous.
-    let data = match arr.as_slice() {
-        Ok(s) if arr.is_c_contiguous() => s.to_vec(),
-        _ => arr.as_array().iter().copied().collect(),
-    };
-    Ok(F64Array { data, shape })
-}
-
 /// Checks that `a` has `ndim` dimensions and the given trailing sizes
 /// (`None` = any), naming the expected form `expected` in the error.
 pub fn check_shape(py: Python<'_>, a: &F64Array, field: &str, dims: &[Option<usize>], expected: &str) -> PyResult<()> {
@@ -94,13 +122,45 @@ pub fn check_shape(py: Python<'_>, a: &F64Array, field: &str, dims: &[Option<usi
     if ok {
         Ok(())
     } else {
-        Err(data_error(py, format!("{field}: expected {expected} float64, got {}", shape_str(&a.shape)), field, None))
+        Err(data_error(
+            py,
+            format!("{field}: expected {expected} float64, got {}", shape_str(&a.shape)),
+            field,
+            None,
+        ))
     }
 }
 
 /// A NumPy array of the given shape from row-major values.
-pub fn to_numpy<'py>(py: Python<'py>, data: Vec<f64>, shape: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+pub fn to_numpy<'py, T: Element>(
+    py: Python<'py>,
+    data: Vec<T>,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let arr = ArrayD::from_shape_vec(IxDyn(shape), data)
         .map_err(|e| PyValueError::new_err(format!("internal shape error: {e}")))?;
     Ok(arr.into_pyarray(py))
+}
+
+/// An optional float64 argument: `None` stays `None`.
+pub fn opt_f64_array<'py>(
+    py: Python<'py>,
+    obj: Option<&Bound<'py, PyAny>>,
+    field: &str,
+) -> PyResult<Option<F64Array<'py>>> {
+    match obj {
+        None => Ok(None),
+        Some(o) if o.is_none() => Ok(None),
+        Some(o) => f64_array(py, o, field).map(Some),
+    }
+}
+
+/// Flattens rows of fixed-size arrays into one row-major `Vec`.
+pub fn flatten<const R: usize>(rows: &[[f64; R]]) -> Vec<f64> {
+    rows.iter().flat_map(|r| r.iter().copied()).collect()
+}
+
+/// Flattens rows of 3×3 matrices into one row-major `Vec`.
+pub fn flatten33(rows: &[[[f64; 3]; 3]]) -> Vec<f64> {
+    rows.iter().flat_map(|m| m.iter().flatten().copied()).collect()
 }

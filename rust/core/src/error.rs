@@ -44,12 +44,20 @@ impl fmt::Display for AtIndex {
 impl CoreError {
     /// A [`CoreError::Data`] about `field`, optionally at sample `index`.
     pub fn data(field: impl Into<String>, index: Option<usize>, reason: impl Into<String>) -> Self {
-        CoreError::Data { field: field.into(), index, reason: reason.into() }
+        CoreError::Data {
+            field: field.into(),
+            index,
+            reason: reason.into(),
+        }
     }
 
     /// A [`CoreError::Shape`] about `field`.
     pub fn shape(field: impl Into<String>, expected: impl Into<String>, got: impl Into<String>) -> Self {
-        CoreError::Shape { field: field.into(), expected: expected.into(), got: got.into() }
+        CoreError::Shape {
+            field: field.into(),
+            expected: expected.into(),
+            got: got.into(),
+        }
     }
 }
 
@@ -60,7 +68,7 @@ pub type Result<T> = std::result::Result<T, CoreError>;
 /// reporting the row `index / row_len`.
 pub fn check_finite(field: &str, values: &[f64], row_len: usize) -> Result<()> {
     const EXP: u64 = 0x7ff0_0000_0000_0000; // all exponent bits: inf or NaN
-    // A branch-free scan per block (it vectorises); search only a bad block.
+                                            // A branch-free scan per block (it vectorises); search only a bad block.
     for (b, block) in values.chunks(256).enumerate() {
         if block.iter().fold(false, |bad, v| bad | (v.to_bits() & EXP == EXP)) {
             let i = b * 256 + block.iter().position(|v| !v.is_finite()).unwrap_or(0);

@@ -53,13 +53,21 @@ fn check_against(a: &Matrix3<f64>, d: &Svd3, known: Option<[f64; 3]>) {
     }
     let ortho_u = (u.transpose() * u - Matrix3::identity()).amax();
     let ortho_v = (vt * vt.transpose() - Matrix3::identity()).amax();
-    assert!(ortho_u <= TOL && ortho_v <= TOL, "orthogonality {ortho_u:e} {ortho_v:e} for {a}");
+    assert!(
+        ortho_u <= TOL && ortho_v <= TOL,
+        "orthogonality {ortho_u:e} {ortho_v:e} for {a}"
+    );
     assert!(d.s[0] >= d.s[1] && d.s[1] >= d.s[2] && d.s[2] >= 0.0, "order {:?}", d.s);
     // nalgebra's SVD underflows near 1e-200: decompose the normalised matrix.
     let norm = if amax > 0.0 { amax } else { 1.0 };
     let mut reference: Vec<f64> = match known {
         Some(s) => s.to_vec(),
-        None => (a / norm).svd(false, false).singular_values.iter().map(|x| x * norm).collect(),
+        None => (a / norm)
+            .svd(false, false)
+            .singular_values
+            .iter()
+            .map(|x| x * norm)
+            .collect(),
     };
     reference.sort_by(|x, y| y.partial_cmp(x).unwrap());
     for k in 0..3 {
@@ -84,7 +92,10 @@ fn with_singular_values(rng: &mut Rng, s: [f64; 3]) -> Matrix3<f64> {
 /// batched (four SIMD lanes plus a scalar tail).
 fn check_all(cases: &[(Matrix3<f64>, Option<[f64; 3]>)]) {
     let n = cases.len();
-    let a: Vec<f64> = cases.iter().flat_map(|(m, _)| to_arr(m).into_iter().flatten()).collect();
+    let a: Vec<f64> = cases
+        .iter()
+        .flat_map(|(m, _)| to_arr(m).into_iter().flatten())
+        .collect();
     let (mut u, mut s, mut vt) = (vec![0.0; 9 * n], vec![0.0; 3 * n], vec![0.0; 9 * n]);
     svd3_batch(&a, &mut u, &mut s, &mut vt).unwrap();
     for (i, (m, known)) in cases.iter().enumerate() {
@@ -128,7 +139,10 @@ fn rank_deficient_matrices() {
 #[test]
 fn repeated_singular_values_and_diagonals() {
     let mut rng = Rng(3);
-    let mut cases = vec![(Matrix3::identity(), Some([1.0; 3])), (-Matrix3::identity(), Some([1.0; 3]))];
+    let mut cases = vec![
+        (Matrix3::identity(), Some([1.0; 3])),
+        (-Matrix3::identity(), Some([1.0; 3])),
+    ];
     for _ in 0..5_000 {
         for s in [[1.0, 1.0, 1.0], [2.0, 1.0, 1.0], [2.0, 2.0, 1.0], [1.0, 1.0, 1e-12]] {
             cases.push((with_singular_values(&mut rng, s), Some(s)));

@@ -240,6 +240,8 @@ macro_rules! cmp {
     };
 }
 
+// Index loops over lanes are deliberate: they are what LLVM vectorises.
+#[allow(clippy::needless_range_loop)]
 impl<const N: usize, const FMA: bool> Lane for Wide<N, FMA> {
     type Mask = WideMask<N>;
     const LANES: usize = N;

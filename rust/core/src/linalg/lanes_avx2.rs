@@ -315,7 +315,10 @@ mod tests {
             for i in 0..8 {
                 let w = want(xs[i], ys[i]);
                 let g = got.get(i);
-                assert!(g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()), "lane {i}: {g} vs {w}");
+                assert!(
+                    g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()),
+                    "lane {i}: {g} vs {w}"
+                );
             }
         };
         same(x + y, &|a, b| a + b);

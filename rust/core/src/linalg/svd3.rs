@@ -51,7 +51,10 @@ pub struct Svd3Config {
 impl Default for Svd3Config {
     /// `eps` = machine epsilon, at most 12 sweeps (4–6 are typical).
     fn default() -> Self {
-        Svd3Config { eps: f64::EPSILON, max_sweeps: 12 }
+        Svd3Config {
+            eps: f64::EPSILON,
+            max_sweeps: 12,
+        }
     }
 }
 
@@ -61,10 +64,18 @@ impl Svd3Config {
     /// `max_sweeps` in `1..=64`.
     pub fn try_new(eps: f64, max_sweeps: usize) -> Result<Self> {
         if !(1e-17..=1e-2).contains(&eps) {
-            return Err(CoreError::data("eps", None, format!("must lie in [1e-17, 1e-2], got {eps}")));
+            return Err(CoreError::data(
+                "eps",
+                None,
+                format!("must lie in [1e-17, 1e-2], got {eps}"),
+            ));
         }
         if !(1..=64).contains(&max_sweeps) {
-            return Err(CoreError::data("max_sweeps", None, format!("must lie in 1..=64, got {max_sweeps}")));
+            return Err(CoreError::data(
+                "max_sweeps",
+                None,
+                format!("must lie in 1..=64, got {max_sweeps}"),
+            ));
         }
         Ok(Svd3Config { eps, max_sweeps })
     }
@@ -104,12 +115,20 @@ pub fn svd3_batch(a: &[f64], u: &mut [f64], s: &mut [f64], vt: &mut [f64]) -> Re
 /// [`svd3_batch`] with explicit convergence settings.
 pub fn svd3_batch_with(a: &[f64], u: &mut [f64], s: &mut [f64], vt: &mut [f64], cfg: &Svd3Config) -> Result<()> {
     if a.len() % 9 != 0 {
-        return Err(CoreError::shape("a", "(n,3,3) values (a multiple of 9)", format!("{} values", a.len())));
+        return Err(CoreError::shape(
+            "a",
+            "(n,3,3) values (a multiple of 9)",
+            format!("{} values", a.len()),
+        ));
     }
     let n = a.len() / 9;
     for (name, buf, per) in [("u", &*u, 9), ("s", &*s, 3), ("vt", &*vt, 9)] {
         if buf.len() != per * n {
-            return Err(CoreError::shape(name, format!("{} values for {n} matrices", per * n), format!("{}", buf.len())));
+            return Err(CoreError::shape(
+                name,
+                format!("{} values for {n} matrices", per * n),
+                format!("{}", buf.len()),
+            ));
         }
     }
     check_finite("a", a, 9)?;
@@ -335,10 +354,11 @@ fn givens_qr_step<L: Lane>(r: &mut Mat<L>, u: &mut Mat<L>, i: usize, j: usize, c
     let inv = one / L::select(tiny, one, h);
     let c = L::select(tiny, one, a * inv);
     let s = L::select(tiny, zero, b * inv);
-    for k in col..3 {
-        let (x, y) = (r[i][k], r[j][k]);
-        r[i][k] = c * x + s * y;
-        r[j][k] = c * y - s * x;
+    let (upper, lower) = r.split_at_mut(j); // i < j
+    for (x, y) in upper[i][col..].iter_mut().zip(&mut lower[0][col..]) {
+        let (xv, yv) = (*x, *y);
+        *x = c * xv + s * yv;
+        *y = c * yv - s * xv;
     }
     for row in u.iter_mut() {
         let (x, y) = (row[i], row[j]);
@@ -406,8 +426,14 @@ mod tests {
         let mut s = vec![0.0; 6];
         let mut vt = vec![0.0; 18];
         let mut a = vec![1.0; 18];
-        assert!(matches!(svd3_batch(&a[..17], &mut u, &mut s, &mut vt), Err(CoreError::Shape { .. })));
-        assert!(matches!(svd3_batch(&a, &mut u[..9], &mut s, &mut vt), Err(CoreError::Shape { .. })));
+        assert!(matches!(
+            svd3_batch(&a[..17], &mut u, &mut s, &mut vt),
+            Err(CoreError::Shape { .. })
+        ));
+        assert!(matches!(
+            svd3_batch(&a, &mut u[..9], &mut s, &mut vt),
+            Err(CoreError::Shape { .. })
+        ));
         a[12] = f64::NAN;
         let err = svd3_batch(&a, &mut u, &mut s, &mut vt).unwrap_err();
         assert_eq!(err, CoreError::data("a", Some(1), "non-finite value NaN"));
