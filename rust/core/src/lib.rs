@@ -9,8 +9,10 @@
 //! on the environment) are those of `DESIGN.md`.
 #![warn(missing_docs)]
 
+pub mod control;
 pub mod error;
 pub mod estimation;
 pub mod linalg;
+pub mod model;
 
 pub use error::{CoreError, Result};
