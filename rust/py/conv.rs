@@ -85,7 +85,7 @@ pub fn f64_array<'py>(py: Python<'py>, obj: &Bound<'py, PyAny>, field: &str) -> 
                     "an array of dtype {}",
                     dt.str().map(|s| s.to_string()).unwrap_or_default()
                 ),
-                Err(_) => format!("{}", obj.get_type().name().map(|s| s.to_string()).unwrap_or_default()),
+                Err(_) => obj.get_type().name().map(|s| s.to_string()).unwrap_or_default(),
             };
             return Err(data_error(
                 py,

@@ -14,5 +14,6 @@ pub mod error;
 pub mod estimation;
 pub mod linalg;
 pub mod model;
+pub mod sim;
 
 pub use error::{CoreError, Result};

@@ -1,4 +1,5 @@
 //! svd3 regressions: one case per bug found, each named for what broke.
+#![allow(clippy::needless_range_loop)] // explicit (row, col) indices read best here
 
 use segreplay::linalg::{svd3, svd3_batch};
 

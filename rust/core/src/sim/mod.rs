@@ -1,0 +1,33 @@
+//! The simulated plant (DESIGN.md § Simulation): rapier3d (f64) integrates
+//! the arm's links as a reduced-coordinate multibody; the motors and
+//! flexible joints, the compliant contact law and the sensors are ours.
+//! It sits above the [`model`](crate::model) and beside the controller,
+//! which never depends on it: the loop couples the two.
+//!
+//! - [`environment`]: compliant surfaces (stiffness, damping, friction).
+//! - [`contact`]: the tip–surface contact law with stick–slip friction.
+//! - [`motor`]: rotor inertia, joint spring, Karnopp friction, torque sensor.
+//! - [`sensors`]: seeded noise and bias.
+//! - [`plant`]: all of it stepped together at 1 kHz ([`config`] builds it,
+//!   [`readings`] is what it reports).
+//!
+//! Conventions are the model's and DESIGN.md's: SI units, base frame z up,
+//! the force sensor reads the force the tool exerts *on the environment*.
+
+pub mod config;
+pub mod contact;
+mod conv;
+pub mod environment;
+pub mod motor;
+pub mod plant;
+mod rapier_arm;
+pub mod readings;
+pub mod sensors;
+
+pub use config::PlantConfig;
+pub use contact::{ContactForce, ContactState};
+pub use environment::{Environment, Surface};
+pub use motor::{MotorParams, MotorState};
+pub use plant::Plant;
+pub use readings::PlantReadings;
+pub use sensors::{Noise, SensorConfig};
