@@ -182,7 +182,11 @@ fn run<L: Lane, const K: usize, const M: usize>(p: &Problem, first: usize, seg: 
                 }
                 for q in (0..c).step_by(2) {
                     let wa = load(k, m, &xa[slot(q)..], st, 0);
-                    let wb = if q + 1 < c { load(k, m, &xa[slot(q + 1)..], st, 1) } else { z0 };
+                    let wb = if q + 1 < c {
+                        load(k, m, &xa[slot(q + 1)..], st, 1)
+                    } else {
+                        z0
+                    };
                     rank2(k, m, st, wa, wb);
                 }
             }
