@@ -57,3 +57,34 @@ fn graded_singular_values_reconstruct() {
         }
     }
 }
+
+/// Found by hypothesis: `[[2.2e-16, t, t], [t, t, t], [t, t, t]]` with
+/// t = 4.9e-175 scales to columns of ~4e-159 whose squares are subnormal;
+/// the Jacobi and Givens angles lost precision and U was orthogonal only to
+/// 1.3e-7. Angles are now computed on power-of-two-scaled pairs.
+#[test]
+fn subnormal_squares_keep_u_orthogonal() {
+    let t = 4.919_206_99e-175;
+    let a = [[2.220_446_05e-16, t, t], [t, t, t], [t, t, t]];
+    let d = svd3(&a);
+    for x in 0..3 {
+        for y in 0..3 {
+            let uu: f64 = (0..3).map(|k| d.u[k][x] * d.u[k][y]).sum();
+            let vv: f64 = (0..3).map(|k| d.vt[x][k] * d.vt[y][k]).sum();
+            let e = if x == y { 1.0 } else { 0.0 };
+            assert!((uu - e).abs() < 1e-14 && (vv - e).abs() < 1e-14, "({x},{y}) {uu} {vv}");
+        }
+    }
+    let flat: Vec<f64> = (0..8).flat_map(|_| a.iter().flatten().copied()).collect();
+    let (mut u, mut s, mut vt) = (vec![0.0; 72], vec![0.0; 24], vec![0.0; 72]);
+    svd3_batch(&flat, &mut u, &mut s, &mut vt).unwrap();
+    for m in 0..8 {
+        for x in 0..3 {
+            for y in 0..3 {
+                let uu: f64 = (0..3).map(|k| u[m * 9 + k * 3 + x] * u[m * 9 + k * 3 + y]).sum();
+                let e = if x == y { 1.0 } else { 0.0 };
+                assert!((uu - e).abs() < 1e-14, "batch {m} ({x},{y}) {uu}");
+            }
+        }
+    }
+}

@@ -316,13 +316,23 @@ fn orthogonal<L: Lane>(b: &Mat<L>, tol: L) -> bool {
 fn jacobi_rotate<L: Lane>(b: &mut Mat<L>, v: &mut Mat<L>, p: usize, q: usize) {
     let zero = L::splat(0.0);
     let one = L::splat(1.0);
-    let mut alpha = b[0][p] * b[0][p];
-    let mut beta = b[0][q] * b[0][q];
-    let mut gamma = b[0][p] * b[0][q];
+    // The angle is scale-invariant: compute it on the pair scaled by a power
+    // of two, so that tiny columns (1e-160 after the global scaling) do not
+    // square into subnormals and lose precision (found by hypothesis).
+    let mut amax = b[0][p].abs().max(b[0][q].abs());
     for row in &b[1..] {
-        alpha = row[p].mul_add(row[p], alpha);
-        beta = row[q].mul_add(row[q], beta);
-        gamma = row[p].mul_add(row[q], gamma);
+        amax = amax.max(row[p].abs()).max(row[q].abs());
+    }
+    let sc = amax.pow2_normalizer();
+    let (xp0, xq0) = (b[0][p] * sc, b[0][q] * sc);
+    let mut alpha = xp0 * xp0;
+    let mut beta = xq0 * xq0;
+    let mut gamma = xp0 * xq0;
+    for row in &b[1..] {
+        let (xp, xq) = (row[p] * sc, row[q] * sc);
+        alpha = xp.mul_add(xp, alpha);
+        beta = xq.mul_add(xq, beta);
+        gamma = xp.mul_add(xq, gamma);
     }
     let d = beta - alpha;
     let two_g = gamma + gamma;
@@ -348,7 +358,9 @@ fn jacobi_rotate<L: Lane>(b: &mut Mat<L>, v: &mut Mat<L>, p: usize, q: usize) {
 fn givens_qr_step<L: Lane>(r: &mut Mat<L>, u: &mut Mat<L>, i: usize, j: usize, col: usize) {
     let zero = L::splat(0.0);
     let one = L::splat(1.0);
-    let (a, b) = (r[i][col], r[j][col]);
+    // Scaled by a power of two so that tiny entries do not square into subnormals.
+    let sc = r[i][col].abs().max(r[j][col].abs()).pow2_normalizer();
+    let (a, b) = (r[i][col] * sc, r[j][col] * sc);
     let h = a.mul_add(a, b * b).sqrt();
     let tiny = h.le(zero);
     let inv = one / L::select(tiny, one, h);
