@@ -25,6 +25,7 @@ mod crba;
 mod energy;
 mod forward_dynamics;
 mod integrate;
+mod inverse_kinematics;
 mod kinematics;
 pub mod presets;
 mod rnea;
@@ -32,6 +33,7 @@ mod vec3;
 
 pub use arm::{ArmModel, Link, GRAVITY};
 pub use body::RigidBody;
+pub use inverse_kinematics::IkOptions;
 pub use kinematics::Kinematics;
 
 use nalgebra::{SMatrix, SVector};
