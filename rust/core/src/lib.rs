@@ -10,10 +10,12 @@
 #![warn(missing_docs)]
 
 pub mod control;
+pub mod datasets;
 pub mod error;
 pub mod estimation;
 pub mod linalg;
 pub mod model;
+pub mod program;
 pub mod sim;
 
 pub use error::{CoreError, Result};

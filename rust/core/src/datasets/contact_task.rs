@@ -1,0 +1,358 @@
+//! An analytic contact demonstration with known ground truth: a tool tip
+//! guided like a person wiping a surface (rest, approach, press with a
+//! varying force, wipe strokes back and forth, lift, return), against
+//! compliant planes with Coulomb friction.
+//!
+//! Contact law of each plane (point `o`, outward unit normal `n`): penetration
+//! `δ = (o − x)·n`; when `δ > 0` the tool pushes with `F = max(0, k δ + d δ̇)`
+//! and drags the surface along its sliding velocity `v_t` with
+//! `μ F v_t / √(|v_t|² + v_s²)` (Coulomb with a smooth stick transition).
+//! The force on the environment is `f = −F n + μ F v̂_t`. Pressing is
+//! kinematic: along the approach direction the tip sits at `−F(t)/k_eff`, so
+//! the demonstrated force profile `F(t)` becomes micro-motion into the
+//! surface (what makes the stiffness identifiable). Independent of the
+//! estimation and segmentation code; velocities by central differences of
+//! the analytic path.
+
+use super::rng::SplitMix64;
+use std::f64::consts::PI;
+
+/// A compliant plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plane {
+    /// A point on the surface, m.
+    pub point: [f64; 3],
+    /// Unit normal pointing into free space.
+    pub normal: [f64; 3],
+    /// N/m.
+    pub stiffness: f64,
+    /// N·s/m.
+    pub damping: f64,
+    /// Coulomb coefficient μ.
+    pub friction: f64,
+}
+
+impl Plane {
+    /// A plane with the default contact parameters (2e4 N/m, 50 N·s/m, μ = 0.3).
+    pub fn new(point: [f64; 3], normal: [f64; 3]) -> Self {
+        Plane {
+            point,
+            normal: unit(normal),
+            stiffness: 2e4,
+            damping: 50.0,
+            friction: 0.3,
+        }
+    }
+}
+
+/// Settings of [`contact_task`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactTaskConfig {
+    /// One plane, or two (the tool pushed into their edge).
+    pub surfaces: Vec<Plane>,
+    /// Sample rate, Hz.
+    pub rate: f64,
+    /// Seed of the noise and of the profile phases.
+    pub seed: u64,
+    /// Force noise σ per axis, N.
+    pub force_noise: f64,
+    /// Position noise σ per axis, m.
+    pub position_noise: f64,
+    /// Constant sensor force bias, N.
+    pub force_bias: [f64; 3],
+    /// Range of the pressing force, N.
+    pub force_range: [f64; 2],
+    /// One-way wiping strokes per contact.
+    pub strokes: usize,
+    /// Stroke length, m, and duration, s.
+    pub stroke_length: f64,
+    /// Duration of one stroke, s.
+    pub stroke_time: f64,
+    /// Amplitude of the sideways wobble, m (default 2 mm on a plane, 0.1 mm in an edge).
+    pub lateral_amplitude: Option<f64>,
+    /// Stick–slip transition velocity of the friction, m/s.
+    pub stick_velocity: f64,
+    /// Start height above the contact point, m.
+    pub approach_height: f64,
+    /// Number of separate contacts (touch, wipe, lift).
+    pub contacts: usize,
+}
+
+impl Default for ContactTaskConfig {
+    /// A horizontal table at z = 0.12 m, 1 kHz, σf = 0.05 N, σp = 2 µm.
+    fn default() -> Self {
+        ContactTaskConfig {
+            surfaces: vec![Plane::new([0.45, 0.0, 0.12], [0.0, 0.0, 1.0])],
+            rate: 1000.0,
+            seed: 0,
+            force_noise: 0.05,
+            position_noise: 2e-6,
+            force_bias: [0.0; 3],
+            force_range: [5.0, 15.0],
+            strokes: 4,
+            stroke_length: 0.1,
+            stroke_time: 1.0,
+            lateral_amplitude: None,
+            stick_velocity: 1e-3,
+            approach_height: 0.08,
+            contacts: 1,
+        }
+    }
+}
+
+/// The recording and its ground truth.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactTask {
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// Measured tip position, m.
+    pub p: Vec<[f64; 3]>,
+    /// Measured force on the environment, N.
+    pub f: Vec<[f64; 3]>,
+    /// True position, m.
+    pub p_true: Vec<[f64; 3]>,
+    /// True force, N (no noise, no bias).
+    pub f_true: Vec<[f64; 3]>,
+    /// Largest penetration over the surfaces, m (≤ 0 in free space).
+    pub penetration: Vec<f64>,
+    /// First and last sample with penetration > 0, per contact (inclusive).
+    pub contact_samples: Vec<(usize, usize)>,
+    /// The same as times, s.
+    pub contact_intervals: Vec<[f64; 2]>,
+}
+
+fn unit(v: [f64; 3]) -> [f64; 3] {
+    let n = dot(&v, &v).sqrt();
+    v.map(|x| x / n)
+}
+fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn min_jerk(x: f64) -> f64 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * x * (10.0 - 15.0 * x + 6.0 * x * x)
+}
+fn smoothstep(x: f64) -> f64 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
+/// One phase of the path in task coordinates `(u along the stroke, h above the contact)`.
+enum Phase {
+    Move {
+        t0: f64,
+        dur: f64,
+        from: [f64; 2],
+        to: [f64; 2],
+    },
+    Wipe {
+        t0: f64,
+        dur: f64,
+        u0: f64,
+    },
+}
+
+struct Plan {
+    start: [f64; 2],
+    phases: Vec<Phase>,
+    end: f64,
+    k_eff: f64,
+    f_start: f64,
+    amp: [f64; 3],
+    freq: [f64; 3],
+    phase: [f64; 4],
+    stroke_length: f64,
+    stroke_time: f64,
+    strokes: f64,
+}
+
+impl Plan {
+    fn force(&self, tau: f64, dur: f64) -> f64 {
+        let ramp = smoothstep(tau / 0.5) * smoothstep((dur - tau) / 0.5);
+        let wave = self.amp[1] * (2.0 * PI * self.freq[0] * tau + self.phase[0]).sin()
+            + self.amp[2] * (2.0 * PI * self.freq[1] * tau + self.phase[1]).sin();
+        self.f_start + ramp * (self.amp[0] + wave)
+    }
+
+    /// `(u, h)` at time `t`.
+    fn at(&self, t: f64) -> [f64; 2] {
+        let mut last = self.start;
+        for ph in &self.phases {
+            match *ph {
+                Phase::Move { t0, dur, from, to } => {
+                    if t < t0 {
+                        return last;
+                    }
+                    let s = min_jerk((t - t0) / dur);
+                    last = [from[0] + s * (to[0] - from[0]), from[1] + s * (to[1] - from[1])];
+                    if t <= t0 + dur {
+                        return last;
+                    }
+                }
+                Phase::Wipe { t0, dur, u0 } => {
+                    if t < t0 {
+                        return last;
+                    }
+                    let tau = (t - t0).min(dur);
+                    let s = ((tau - 0.3) / self.stroke_time).clamp(0.0, self.strokes);
+                    last = [
+                        u0 + 0.5 * self.stroke_length * (1.0 - (PI * s).cos()),
+                        -self.force(tau, dur) / self.k_eff,
+                    ];
+                    if t <= t0 + dur {
+                        return last;
+                    }
+                }
+            }
+        }
+        last
+    }
+}
+
+/// Generates the demonstration (see the module docs). Deterministic for `cfg.seed`.
+pub fn contact_task(cfg: &ContactTaskConfig) -> ContactTask {
+    let s = &cfg.surfaces;
+    let n0 = s[0].normal;
+    // Contact frame: origin o on all surfaces, approach direction d, stroke w, lateral l.
+    let (o, d, w) = if s.len() >= 2 {
+        let (n1, n2) = (s[0].normal, s[1].normal);
+        let c = dot(&n1, &n2);
+        let r1 = 0.0;
+        let r2 = dot(&n2, &std::array::from_fn(|a| s[1].point[a] - s[0].point[a]));
+        let det = 1.0 - c * c;
+        let (al, be) = ((r1 - c * r2) / det, (r2 - c * r1) / det);
+        let o: [f64; 3] = std::array::from_fn(|a| s[0].point[a] + al * n1[a] + be * n2[a]);
+        (o, unit(std::array::from_fn(|a| n1[a] + n2[a])), unit(cross(&n1, &n2)))
+    } else {
+        let e = if n0[0].abs() <= n0[2].abs() {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 0.0, 1.0]
+        };
+        let w = unit(std::array::from_fn(|a| e[a] - dot(&e, &n0) * n0[a]));
+        (s[0].point, n0, w)
+    };
+    let l = unit(cross(&d, &w));
+    let k_eff: f64 = s.iter().map(|p| p.stiffness * dot(&d, &p.normal).powi(2)).sum();
+    let mut rng = SplitMix64::new(cfg.seed);
+    let [lo, hi] = cfg.force_range;
+    let span = hi - lo;
+    let f_start = lo + 0.1 * span;
+    let start = [-0.04, cfg.approach_height];
+    let mut plan = Plan {
+        start,
+        phases: Vec::new(),
+        end: 0.0,
+        k_eff,
+        f_start,
+        amp: [0.5 * (lo + hi) - f_start, 0.3 * span, 0.1 * span],
+        freq: [0.6 + 0.2 * rng.uniform(), 2.0 + 0.6 * rng.uniform(), 0.0],
+        phase: std::array::from_fn(|_| 2.0 * PI * rng.uniform()),
+        stroke_length: cfg.stroke_length,
+        stroke_time: cfg.stroke_time,
+        strokes: cfg.strokes as f64,
+    };
+    let (h_top, h_press) = (cfg.approach_height, -f_start / k_eff);
+    let mut t0 = 0.5;
+    let mut from = start;
+    for j in 0..cfg.contacts {
+        let u0 = 0.15 * j as f64;
+        plan.phases.push(Phase::Move {
+            t0,
+            dur: 1.2,
+            from,
+            to: [u0, h_press],
+        });
+        t0 += 1.2;
+        let dur = 0.6 + cfg.strokes as f64 * cfg.stroke_time;
+        plan.phases.push(Phase::Wipe { t0, dur, u0 });
+        t0 += dur;
+        let u_end = u0 + if cfg.strokes % 2 == 1 { cfg.stroke_length } else { 0.0 };
+        plan.phases.push(Phase::Move {
+            t0,
+            dur: 0.8,
+            from: [u_end, h_press],
+            to: [u_end + 0.03, h_top],
+        });
+        t0 += 0.8;
+        from = [u_end + 0.03, h_top];
+    }
+    plan.phases.push(Phase::Move {
+        t0,
+        dur: 1.2,
+        from,
+        to: start,
+    });
+    plan.end = t0 + 1.2 + 0.5;
+
+    let amp = cfg.lateral_amplitude.unwrap_or(if s.len() >= 2 { 1e-4 } else { 2e-3 });
+    let (fl1, fl2) = (1.1 + 0.4 * rng.uniform(), 0.35 + 0.1 * rng.uniform());
+    let pos = |t: f64| -> [f64; 3] {
+        let [u, h] = plan.at(t);
+        let lat = amp * ((2.0 * PI * fl1 * t + plan.phase[2]).sin() + 0.5 * (2.0 * PI * fl2 * t + plan.phase[3]).sin());
+        std::array::from_fn(|a| o[a] + u * w[a] + h * d[a] + lat * l[a])
+    };
+    let n = (plan.end * cfg.rate).round() as usize + 1;
+    let mut out = ContactTask {
+        t: Vec::with_capacity(n),
+        p: Vec::with_capacity(n),
+        f: Vec::with_capacity(n),
+        p_true: Vec::with_capacity(n),
+        f_true: Vec::with_capacity(n),
+        penetration: Vec::with_capacity(n),
+        contact_samples: Vec::new(),
+        contact_intervals: Vec::new(),
+    };
+    let eps = 1e-7;
+    for i in 0..n {
+        let t = i as f64 / cfg.rate;
+        let x = pos(t);
+        let (xp, xm) = (pos(t + eps), pos(t - eps));
+        let v: [f64; 3] = std::array::from_fn(|a| (xp[a] - xm[a]) / (2.0 * eps));
+        let mut f = [0.0; 3];
+        let mut pen = f64::NEG_INFINITY;
+        for pl in s {
+            let delta = dot(&std::array::from_fn(|a| pl.point[a] - x[a]), &pl.normal);
+            pen = pen.max(delta);
+            if delta <= 0.0 {
+                continue;
+            }
+            let vn = dot(&v, &pl.normal);
+            let force = (pl.stiffness * delta - pl.damping * vn).max(0.0);
+            let vt: [f64; 3] = std::array::from_fn(|a| v[a] - vn * pl.normal[a]);
+            let speed = (dot(&vt, &vt) + cfg.stick_velocity.powi(2)).sqrt();
+            for a in 0..3 {
+                f[a] += -force * pl.normal[a] + pl.friction * force * vt[a] / speed;
+            }
+        }
+        out.t.push(t);
+        out.p_true.push(x);
+        out.f_true.push(f);
+        out.penetration.push(pen);
+        out.p.push(x.map(|xa| xa + cfg.position_noise * rng.normal()));
+        out.f.push(std::array::from_fn(|a| {
+            f[a] + cfg.force_bias[a] + cfg.force_noise * rng.normal()
+        }));
+    }
+    let mut start_i = None;
+    for i in 0..=n {
+        let inside = i < n && out.penetration[i] > 0.0;
+        match (start_i, inside) {
+            (None, true) => start_i = Some(i),
+            (Some(a), false) => {
+                out.contact_samples.push((a, i - 1));
+                out.contact_intervals.push([out.t[a], out.t[i - 1]]);
+                start_i = None;
+            }
+            _ => {}
+        }
+    }
+    out
+}

@@ -1,0 +1,8 @@
+//! Seeded synthetic recordings with analytic ground truth, for tests,
+//! benchmarks and examples (the Python package exposes them in
+//! `segreplay.datasets`).
+
+pub mod contact_task;
+pub mod rng;
+
+pub use contact_task::{contact_task, ContactTask, ContactTaskConfig, Plane};

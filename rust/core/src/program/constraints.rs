@@ -1,0 +1,196 @@
+//! Constrained directions from the estimated stiffness (DESIGN.md §
+//! Constraints). Per window `K = U Σ Vᵀ`: a direction is constrained when its
+//! singular value is a large fraction of the largest one. Directions are the
+//! RIGHT singular vectors (position space): with Coulomb friction the force
+//! follows `K = k (n − μ t̂) nᵀ`, whose left vector is tilted by `atan μ` but
+//! whose right vector is the normal exactly. At stroke reversals friction
+//! also leaks into `K`; those windows have a large first unconstrained
+//! singular value and are left out of the aggregate.
+
+use super::contact::quantile;
+use crate::linalg::{svd3, Svd3};
+
+/// Per-window singular values (descending) and right singular vectors (rows).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindowSvd {
+    /// Singular values, N/m, descending.
+    pub s: [f64; 3],
+    /// Right singular vectors as rows.
+    pub vt: [[f64; 3]; 3],
+}
+
+/// The SVD of every identifiable window (`None` elsewhere).
+pub fn window_svds(k: &[[[f64; 3]; 3]], identifiable: &[bool]) -> Vec<Option<WindowSvd>> {
+    k.iter()
+        .zip(identifiable)
+        .map(|(m, &ok)| {
+            if !ok || m.iter().flatten().any(|x| !x.is_finite()) {
+                return None;
+            }
+            let Svd3 { s, vt, .. } = svd3(m);
+            Some(WindowSvd { s, vt })
+        })
+        .collect()
+}
+
+/// Number of constrained directions of a window: singular values at least
+/// `ratio` times the largest; 0 if the largest is itself below `ratio`
+/// times the contact's reference stiffness `s_ref` (a weak window).
+pub fn count(w: &WindowSvd, ratio: f64, s_ref: f64) -> usize {
+    if w.s[0] < ratio * s_ref {
+        return 0;
+    }
+    w.s.iter().filter(|&&x| x >= ratio * w.s[0]).count()
+}
+
+/// Runs `(first, last, value)` of a labelled sequence, with runs shorter than
+/// `min_len` (and unlabelled entries, `None`) absorbed by their neighbours.
+pub fn stable_runs(labels: &[Option<usize>], min_len: usize) -> Vec<(usize, usize, usize)> {
+    let mut runs: Vec<(usize, usize, usize)> = Vec::new();
+    for (i, l) in labels.iter().enumerate() {
+        let Some(l) = *l else { continue };
+        match runs.last_mut() {
+            Some(r) if r.2 == l => r.1 = i,
+            _ => runs.push((i, i, l)),
+        }
+    }
+    loop {
+        if runs.len() <= 1 {
+            break;
+        }
+        let (k, len) = runs
+            .iter()
+            .enumerate()
+            .map(|(k, r)| (k, r.1 - r.0 + 1))
+            .min_by_key(|&(_, len)| len)
+            .unwrap_or((0, usize::MAX));
+        if len >= min_len {
+            break;
+        }
+        // Merge into the longer neighbour.
+        let left = k.checked_sub(1).map(|j| runs[j].1 - runs[j].0);
+        let right = runs.get(k + 1).map(|r| r.1 - r.0);
+        let into = match (left, right) {
+            (Some(l), Some(r)) => {
+                if l >= r {
+                    k - 1
+                } else {
+                    k + 1
+                }
+            }
+            (Some(_), None) => k - 1,
+            _ => k + 1,
+        };
+        let (a, b) = (runs[k].0.min(runs[into].0), runs[k].1.max(runs[into].1));
+        runs[into].0 = a;
+        runs[into].1 = b;
+        runs.remove(k);
+        // Neighbours that now carry the same label become one run.
+        let mut j = 1;
+        while j < runs.len() {
+            if runs[j].2 == runs[j - 1].2 {
+                runs[j - 1].1 = runs[j].1;
+                runs.remove(j);
+            } else {
+                j += 1;
+            }
+        }
+    }
+    runs
+}
+
+/// The constraint of one segment, aggregated over its windows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Constraint {
+    /// Constrained directions (orthonormal, by decreasing stiffness), sign not yet fixed.
+    pub directions: Vec<[f64; 3]>,
+    /// `dᵀ K d` per direction, N/m (median over the windows).
+    pub stiffness: Vec<f64>,
+    /// Windows that entered the direction estimate.
+    pub windows_used: usize,
+}
+
+/// Aggregates `c` constrained directions over the windows `idx`: windows are
+/// ranked by their purity `σ_c / σ_{c−1}` (first unconstrained over last
+/// constrained singular value; friction leaking in at stroke reversals makes
+/// it large) and the cleaner half is kept; the mean of their constrained
+/// parts `Σ_{j<c} σ_j v_j v_jᵀ` is decomposed once more. The stiffness along
+/// each resulting direction is the median of `dᵀ K d` over all of `idx`.
+pub fn aggregate(svds: &[Option<WindowSvd>], k: &[[[f64; 3]; 3]], idx: &[usize], c: usize) -> Option<Constraint> {
+    let c = c.clamp(1, 3);
+    let mut cand: Vec<(usize, f64)> = idx
+        .iter()
+        .filter_map(|&i| {
+            svds[i].map(|w| {
+                (
+                    i,
+                    if c < 3 {
+                        w.s[c] / w.s[c - 1].max(f64::MIN_POSITIVE)
+                    } else {
+                        0.0
+                    },
+                )
+            })
+        })
+        .collect();
+    if cand.is_empty() {
+        return None;
+    }
+    let mut purity: Vec<f64> = cand.iter().map(|x| x.1).collect();
+    let cut = quantile(&mut purity, 0.5);
+    cand.retain(|x| x.1 <= cut);
+    let mut s_mean = [[0.0; 3]; 3];
+    for &(i, _) in &cand {
+        let Some(w) = svds[i] else { continue };
+        for j in 0..c {
+            for a in 0..3 {
+                for b in 0..3 {
+                    s_mean[a][b] += w.s[j] * w.vt[j][a] * w.vt[j][b] / cand.len() as f64;
+                }
+            }
+        }
+    }
+    // The constrained subspace E: the top c eigenvectors of the mean.
+    let sub = svd3(&s_mean);
+    // Within it, the principal directions of E Eᵀ sym(K̄) E Eᵀ: friction
+    // acts along the sliding direction, which is orthogonal to every
+    // constrained direction, so it drops out of this projection (it does not
+    // drop out of KᵀK: in an edge it would rotate V by ~μ² k₁k₂/(k₁² − k₂²)).
+    let mut k_mean = [[0.0; 3]; 3];
+    for &(i, _) in &cand {
+        for a in 0..3 {
+            for b in 0..3 {
+                k_mean[a][b] += 0.5 * (k[i][a][b] + k[i][b][a]) / cand.len() as f64;
+            }
+        }
+    }
+    let proj: [[f64; 3]; 3] =
+        std::array::from_fn(|a| std::array::from_fn(|b| (0..c).map(|j| sub.vt[j][a] * sub.vt[j][b]).sum()));
+    let pk = mat_mul(&mat_mul(&proj, &k_mean), &proj);
+    let dec = svd3(&pk);
+    let directions: Vec<[f64; 3]> = if c == 1 { vec![sub.vt[0]] } else { dec.vt[..c].to_vec() };
+    let stiffness = directions
+        .iter()
+        .map(|d| {
+            let mut v: Vec<f64> = idx
+                .iter()
+                .filter(|&&i| svds[i].is_some())
+                .map(|&i| {
+                    (0..3)
+                        .map(|a| d[a] * (0..3).map(|b| k[i][a][b] * d[b]).sum::<f64>())
+                        .sum::<f64>()
+                })
+                .collect();
+            quantile(&mut v, 0.5).max(0.0)
+        })
+        .collect();
+    Some(Constraint {
+        directions,
+        stiffness,
+        windows_used: cand.len(),
+    })
+}
+
+fn mat_mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}

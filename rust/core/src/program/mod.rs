@@ -1,0 +1,17 @@
+//! Task programs: cutting a demonstration into free and contact segments
+//! ([`segment`]) and the program types the executor replays
+//! (DESIGN.md § Segmentation, § Task program).
+
+pub mod config;
+pub mod constraints;
+pub mod contact;
+pub mod path;
+pub mod segment;
+pub mod types;
+pub mod validate;
+
+pub use config::{Analysis, SegmentConfig};
+pub use segment::{analyze, segment};
+pub use types::{
+    AnalysisParams, ContactData, ExitCondition, ForceProfile, Path, Segment, SegmentKind, Source, TaskProgram,
+};

@@ -1,0 +1,312 @@
+//! Segmentation: a demonstration `(t, p, f)` → a [`TaskProgram`].
+//!
+//! 1. Impedance estimate (per window `K`) and its SVD per window.
+//! 2. Contact from the force: bias and noise of free space, hysteresis
+//!    `f_on > f_off` with a minimum dwell, then each boundary moved to the
+//!    force onset / release (the estimator lags by half a window; the force
+//!    does not).
+//! 3. Inside each contact, only windows lying wholly inside it (no
+//!    transient straddling the onset) are classified by their number of
+//!    constrained directions; short runs (stroke reversals) are absorbed;
+//!    each remaining run is one contact segment.
+//! 4. Per segment the directions are aggregated over its cleanest windows
+//!    ([`aggregate`]); the normal's sign comes from the mean contact force.
+
+use super::config::{Analysis, SegmentConfig};
+use super::constraints::{aggregate, count, stable_runs, window_svds, WindowSvd};
+use super::contact::{
+    force_stats, free_mask, hysteresis_intervals, magnitude, quantile, quiet_samples, refine_boundaries,
+};
+use super::path::{decimate_force, decimate_path, tangential};
+use super::types::{AnalysisParams, ContactData, ExitCondition, Segment, SegmentKind, Source, TaskProgram};
+use crate::error::Result;
+use crate::estimation::impedance::{estimate_impedance, Model};
+
+fn rows(x: &[f64]) -> Vec<[f64; 3]> {
+    x.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+}
+
+fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Segments a demonstration into a [`TaskProgram`] (see the module docs).
+/// `t` (N), `p` and `f` (N,3) row-major, `t` uniform. The program's
+/// `source` is left empty for the caller to fill.
+pub fn segment(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<TaskProgram> {
+    analyze(t, p, f, cfg).map(|(prog, _)| prog)
+}
+
+/// [`segment`] and the per-sample [`Analysis`] behind it.
+pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(TaskProgram, Analysis)> {
+    cfg.check()?;
+    let est = estimate_impedance(t, p, f, None, &cfg.impedance)?;
+    let (n, dt, w) = (t.len(), est.dt, est.window_samples);
+    let (p3, f3) = (rows(p), rows(f));
+
+    // 2. Contact from the force.
+    let dwell_n = ((cfg.dwell / dt).round() as usize).max(2);
+    let thresholds = |noise: f64, scale: f64| {
+        let on = cfg.f_on.unwrap_or_else(|| (10.0 * noise).max(0.1 * scale));
+        (on, cfg.f_off.unwrap_or(0.5 * on))
+    };
+    let mut stats = force_stats(&f3, &quiet_samples(&f3));
+    if let Some(b) = cfg.force_bias {
+        stats = force_stats(&f3, &vec![true; n]);
+        stats.bias = b;
+    }
+    let (mut f_on, mut f_off) = thresholds(stats.noise, stats.scale);
+    let mut m = magnitude(&f3, &stats.bias);
+    let mut raw = hysteresis_intervals(&m, f_on, f_off, dwell_n);
+    if cfg.force_bias.is_none() {
+        let free: Vec<bool> = free_mask(n, &raw, w / 2)
+            .iter()
+            .zip(&m)
+            .map(|(&fr, &x)| fr && x < f_off)
+            .collect();
+        if free.iter().filter(|&&x| x).count() > 10 {
+            stats = force_stats(&f3, &free);
+            (f_on, f_off) = thresholds(stats.noise, stats.scale);
+            m = magnitude(&f3, &stats.bias);
+            raw = hysteresis_intervals(&m, f_on, f_off, dwell_n);
+        }
+    }
+    let level = (cfg.onset_sigmas * stats.noise).max(1e-3 * f_on);
+    let mut contacts: Vec<(usize, usize)> = Vec::new();
+    for (a, b) in refine_boundaries(&f3, &stats.bias, &raw, level) {
+        match contacts.last_mut() {
+            Some(last) if a <= last.1 + 1 => last.1 = b,
+            _ => contacts.push((a, b.max(a + 1).min(n - 1))),
+        }
+    }
+
+    // 1./3. Window SVDs and classification.
+    let svds = window_svds(&est.k, &est.identifiable);
+    let half = w / 2;
+    let inside = |a: usize, b: usize| -> Vec<usize> {
+        let lo = a + half;
+        let hi = (b + 1 + half).checked_sub(w);
+        match hi {
+            Some(hi) if hi >= lo => (lo..=hi).filter(|&i| svds[i].is_some()).collect(),
+            _ => (a..=b).filter(|&i| svds[i].is_some()).collect(),
+        }
+    };
+    let s_ref_of = |idx: &[usize]| {
+        let mut s: Vec<f64> = idx.iter().filter_map(|&i| svds[i].map(|x| x.s[0])).collect();
+        quantile(&mut s, 0.5)
+    };
+    let all_inside: Vec<usize> = contacts.iter().flat_map(|&(a, b)| inside(a, b)).collect();
+    let s_ref_all = s_ref_of(&all_inside);
+    let step = ((1.0 / (cfg.path_rate * dt)).round() as usize).max(1);
+    let min_run = ((cfg.min_segment / dt).round() as usize).max(1);
+    let ratio = cfg.constrained_ratio;
+
+    let mut segments: Vec<Segment> = Vec::new();
+    let mut prev = 0usize;
+    for &(a, b) in &contacts {
+        let idx = inside(a, b);
+        let s_ref = s_ref_of(&idx);
+        let labels: Vec<Option<usize>> = idx
+            .iter()
+            .map(|&i| svds[i].map(|x: WindowSvd| count(&x, ratio, s_ref)).filter(|&c| c > 0))
+            .collect();
+        let runs = stable_runs(&labels, min_run.min(idx.len().max(1)));
+        // Sub-segments: boundaries half-way between consecutive runs.
+        let mut subs: Vec<(usize, usize, usize, Vec<usize>)> = Vec::new();
+        for (j, r) in runs.iter().enumerate() {
+            let start = if j == 0 {
+                a
+            } else {
+                (idx[runs[j - 1].1] + idx[r.0]) / 2 + 1
+            };
+            let end = runs.get(j + 1).map_or(b, |nx| (idx[r.1] + idx[nx.0]) / 2);
+            let used: Vec<usize> = (r.0..=r.1)
+                .filter(|&k| labels[k] == Some(r.2))
+                .map(|k| idx[k])
+                .collect();
+            subs.push((start, end, r.2, used));
+        }
+        if subs.is_empty() {
+            subs.push((a, b, 1, Vec::new()));
+        }
+        if a > prev {
+            segments.push(free_segment(t, &p3, prev, a, step));
+        }
+        for (start, end, c, used) in subs {
+            segments.push(contact_segment(
+                t,
+                &p3,
+                &f3,
+                &est.k,
+                &svds,
+                &stats.bias,
+                (start, end),
+                c,
+                &used,
+                step,
+            ));
+        }
+        prev = b;
+    }
+    if prev < n - 1 || segments.is_empty() {
+        segments.push(free_segment(t, &p3, prev, n - 1, step));
+    }
+    set_exits(&mut segments, f_on, f_off, cfg.dwell);
+
+    let mut contact_mask = vec![false; n];
+    for &(a, b) in &contacts {
+        contact_mask[a..=b].iter_mut().for_each(|x| *x = true);
+    }
+    let mut raw_mask = vec![false; n];
+    for &(a, b) in &raw {
+        raw_mask[a..=b].iter_mut().for_each(|x| *x = true);
+    }
+    let analysis = Analysis {
+        contact: contact_mask,
+        raw_contact: raw_mask,
+        force_magnitude: m,
+        singular_values: svds.iter().map(|s| s.map_or([f64::NAN; 3], |x| x.s)).collect(),
+        n_constrained: svds
+            .iter()
+            .map(|s| {
+                s.map_or(0, |x| {
+                    if s_ref_all.is_finite() {
+                        count(&x, ratio, s_ref_all) as u8
+                    } else {
+                        0
+                    }
+                })
+            })
+            .collect(),
+        estimate: est,
+    };
+    let program = TaskProgram {
+        segments,
+        analysis: AnalysisParams {
+            f_on,
+            f_off,
+            dwell: cfg.dwell,
+            window: cfg.impedance.window,
+            model: match cfg.impedance.model {
+                Model::K => "K",
+                Model::KB => "KB",
+                Model::KBM => "KBM",
+            }
+            .to_string(),
+            constrained_ratio: ratio,
+            min_segment: cfg.min_segment,
+            onset_sigmas: cfg.onset_sigmas,
+            force_bias: stats.bias,
+            force_noise: stats.noise,
+            sample_rate: 1.0 / dt,
+            path_rate: cfg.path_rate,
+        },
+        source: Source::default(),
+        start_pose: p3[0],
+    };
+    program.validate()?;
+    Ok((program, analysis))
+}
+
+fn free_segment(t: &[f64], p: &[[f64; 3]], a: usize, b: usize, step: usize) -> Segment {
+    Segment {
+        kind: SegmentKind::Free,
+        t_start: t[a],
+        t_end: t[b],
+        path: decimate_path(t, p, a, b, step),
+        exit: ExitCondition::PathEnd,
+        contact: None,
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn contact_segment(
+    t: &[f64],
+    p: &[[f64; 3]],
+    f: &[[f64; 3]],
+    k: &[[[f64; 3]; 3]],
+    svds: &[Option<WindowSvd>],
+    bias: &[f64; 3],
+    (a, b): (usize, usize),
+    c: usize,
+    used: &[usize],
+    step: usize,
+) -> Segment {
+    let len = (b - a + 1) as f64;
+    let mean_f: [f64; 3] = std::array::from_fn(|j| f[a..=b].iter().map(|x| x[j] - bias[j]).sum::<f64>() / len);
+    let centre: [f64; 3] = std::array::from_fn(|j| p[a..=b].iter().map(|x| x[j]).sum::<f64>() / len);
+    let fnorm = dot(&mean_f, &mean_f).sqrt().max(f64::MIN_POSITIVE);
+    let (mut dirs, stiff, identified) = match aggregate(svds, k, used, c) {
+        Some(con) => (con.directions, con.stiffness, true),
+        None => (vec![mean_f.map(|x| -x / fnorm)], vec![0.0], false),
+    };
+    // Out of the surface: against the mean contact force.
+    for d in dirs.iter_mut() {
+        if dot(d, &mean_f) > 0.0 {
+            *d = d.map(|x| -x);
+        }
+        let nd = dot(d, d).sqrt();
+        *d = d.map(|x| x / nd);
+    }
+    let normal = dirs[0];
+    let fn_series: Vec<f64> = f
+        .iter()
+        .map(|x| -((x[0] - bias[0]) * normal[0] + (x[1] - bias[1]) * normal[1] + (x[2] - bias[2]) * normal[2]))
+        .collect();
+    let path = decimate_path(t, p, a, b, step);
+    let tangential_path = tangential(&path, &dirs, &centre);
+    Segment {
+        kind: SegmentKind::Contact,
+        t_start: t[a],
+        t_end: t[b],
+        exit: ExitCondition::PathEnd,
+        contact: Some(ContactData {
+            normal,
+            stiffness_estimate: stiff[0],
+            direction_stiffness: stiff,
+            constrained_directions: dirs,
+            identified,
+            force_profile: decimate_force(t, &fn_series, a, b, step),
+            tangential_path,
+        }),
+        path,
+    }
+}
+
+/// Exit conditions: into a contact, a guarded move (force above `f_on`
+/// against the next normal, or along a newly constrained direction); out of
+/// a contact into free space, force below `f_off` for `dwell`; otherwise the
+/// path's end.
+fn set_exits(segments: &mut [Segment], f_on: f64, f_off: f64, dwell: f64) {
+    for i in 0..segments.len().saturating_sub(1) {
+        let (cur, next) = (&segments[i], &segments[i + 1]);
+        segments[i].exit = match (&cur.contact, &next.contact) {
+            (None, Some(nc)) => ExitCondition::ForceAbove {
+                threshold: f_on,
+                direction: nc.normal.map(|x| -x),
+            },
+            (Some(_), None) => ExitCondition::ForceBelow {
+                threshold: f_off,
+                dwell,
+            },
+            (Some(cc), Some(nc)) if nc.constrained_directions.len() > cc.constrained_directions.len() => {
+                // The new direction: the one least in the span of the current ones.
+                let new = nc
+                    .constrained_directions
+                    .iter()
+                    .min_by(|x, y| {
+                        let proj =
+                            |d: &[f64; 3]| cc.constrained_directions.iter().map(|e| dot(d, e).powi(2)).sum::<f64>();
+                        proj(x).total_cmp(&proj(y))
+                    })
+                    .copied()
+                    .unwrap_or(nc.normal);
+                ExitCondition::ForceAbove {
+                    threshold: f_on,
+                    direction: new.map(|x| -x),
+                }
+            }
+            _ => ExitCondition::PathEnd,
+        };
+    }
+}
