@@ -14,6 +14,7 @@ pub mod error;
 pub mod estimation;
 pub mod linalg;
 pub mod model;
+pub mod rollout;
 pub mod sim;
 
 pub use error::{CoreError, Result};
