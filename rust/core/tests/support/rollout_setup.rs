@@ -10,8 +10,8 @@ use segreplay::control::{
     ArmController, CartesianImpedance, ContactMode, Hysteresis, ImpedanceGains, Safety, SafetyLimits, TorqueFeedback,
 };
 use segreplay::model::{ArmModel, JointVector};
-use segreplay::rollout::{Command, Flow, Observation, Supervisor};
-use segreplay::sim::{Environment, MotorParams, Plant, PlantConfig};
+use segreplay::rollout::{run, Command, Flow, Observation, RunEnd, Supervisor, Trace};
+use segreplay::sim::{Environment, MotorParams, Plant, PlantConfig, Surface};
 
 /// Elbow up, tip at (0.476, 0, 0.081): 8.1 cm above the default table.
 pub const Q0: [f64; 2] = [0.3, -1.6];
@@ -163,4 +163,56 @@ pub fn contact_frame(normal: &Vector3<f64>) -> Matrix3<f64> {
     };
     let b = normal.cross(&t);
     Matrix3::from_columns(&[t, b, *normal])
+}
+
+pub struct Press {
+    pub trace: Trace,
+    pub first_touch: usize,
+    pub d_n: f64,
+}
+
+/// Approach, touch and press along the table normal with `force(t)` after
+/// the touch, for `seconds` in all, with `motor` on both joints and torque
+/// feedback `B₀ = B / ratio` (see `rollout_force_setpoint.rs` for the gains).
+pub fn press(seconds: f64, motor: MotorParams, ratio: f64, force: impl Fn(f64) -> f64) -> Press {
+    let arm = ArmModel::planar2();
+    let q0 = q0(&arm);
+    let lambda_inv = apparent_inertia_inverse(&arm, &q0, motor.rotor_inertia);
+    let Surface::Plane {
+        normal,
+        stiffness,
+        damping,
+        ..
+    } = Surface::table();
+    let frame = contact_frame(&normal);
+    let m: [f64; 3] = std::array::from_fn(|i| {
+        let u = frame.column(i).into_owned();
+        if i == 1 {
+            0.0
+        } else {
+            mass_along(&lambda_inv, &u)
+        }
+    });
+    let k_pos = 1000.0;
+    let approach = ImpedanceGains::critically_damped(frame, [k_pos; 3], m).unwrap();
+    let d_n = 2.0 * 0.7 * (stiffness * m[2]).sqrt() - damping;
+    let d_t = ImpedanceGains::damping_for_ratio(k_pos, 1.0, m[0]);
+    let press_gains = ImpedanceGains::try_new(frame, [k_pos, k_pos, 0.0], [d_t, 0.0, d_n]).unwrap();
+    let mut ctrl = controller(approach, motor.rotor_inertia, ratio);
+    let mut plant = plant(motor, Environment::default());
+    let mut sup = GuardedPress::new(normal, 0.1, approach, press_gains, force);
+    let ticks = (seconds / 1e-3) as usize;
+    let mut trace = Trace::with_capacity(2, ticks);
+    assert_eq!(run(&mut plant, &mut ctrl, &mut sup, &mut trace).unwrap(), RunEnd::Horizon);
+    let first_touch = trace.penetration.iter().position(|&p| p > 0.0).expect("the tip touches the table");
+    Press {
+        trace,
+        first_touch,
+        d_n,
+    }
+}
+
+/// The true normal force on the table (N, ≥ 0) at row `i`.
+pub fn normal_force(trace: &Trace, i: usize) -> f64 {
+    -Trace::row3(&trace.force_true, i).dot(&Vector3::z())
 }
