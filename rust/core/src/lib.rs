@@ -16,6 +16,8 @@ pub mod estimation;
 pub mod linalg;
 pub mod model;
 pub mod program;
+pub mod replay;
+pub mod rollout;
 pub mod sim;
 
 pub use error::{CoreError, Result};

@@ -1,0 +1,126 @@
+//! Running a task program (or its plain playback) on an arm: the start pose
+//! from inverse kinematics, the controller (Cartesian impedance, negative
+//! joint-torque feedback, safety), the supervisor, and a horizon long
+//! enough for every guarded approach and lift-off.
+
+use super::config::ReplayConfig;
+use super::playback::Playback;
+use super::supervisor::ProgramReplay;
+use crate::control::{ArmController, CartesianImpedance, ImpedanceGains, Safety, SafetyLimits, TorqueFeedback};
+use crate::error::{CoreError, Result};
+use crate::model::{ArmModel, IkOptions, JointVector};
+use crate::program::TaskProgram;
+use crate::rollout::{run, Driver, Supervisor, Trace};
+use nalgebra::Vector3;
+
+/// What runs the program: the controller's parts that do not depend on the
+/// program.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReplaySetup {
+    /// Torque feedback `B / B₀` per joint (1: off). Ignored on rigid joints.
+    pub feedback_ratio: f64,
+    /// Rotor inertia per joint, kg·m² (what the torque feedback scales).
+    pub rotor_inertia: Vec<f64>,
+    /// Safety limits.
+    pub limits: SafetyLimits,
+    /// Initial guess of the start pose's inverse kinematics (its elbow branch
+    /// is kept); `None`: elbow up (`q = (…, 0.3, −1.6)`).
+    pub start_guess: Option<JointVector>,
+}
+
+/// Segmented replay or the plain playback baseline.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ReplayMode {
+    /// The task program's segmented replay.
+    Program(ReplayConfig),
+    /// Plain playback of the recorded path at this stiffness, N/m.
+    Playback {
+        /// N/m.
+        stiffness: f64,
+    },
+}
+
+/// The joint angles that put `arm`'s tip at `program`'s start pose.
+pub fn start_pose(arm: &ArmModel, program: &TaskProgram, guess: Option<JointVector>) -> Result<JointVector> {
+    let n = arm.n();
+    let guess = guess.unwrap_or_else(|| {
+        let mut g = JointVector::zeros();
+        if n >= 2 {
+            (g[n - 2], g[n - 1]) = (0.3, -1.6);
+        }
+        g
+    });
+    let target = Vector3::from(program.start_pose);
+    let options = IkOptions {
+        tolerance: 5e-3,
+        ..IkOptions::default()
+    };
+    arm.inverse_kinematics(&target, &guess, options).map_err(|e| {
+        CoreError::data(
+            "start_pose",
+            None,
+            format!("the program's start pose is out of reach: {e}"),
+        )
+    })
+}
+
+/// How many ticks of `dt` a replay of `program` may need.
+pub fn horizon(program: &TaskProgram, cfg: &ReplayConfig, dt: f64) -> usize {
+    let segs = &program.segments;
+    let duration = segs[segs.len() - 1].t_end - segs[0].t_start;
+    let contacts = program.contact_segments().count() as f64;
+    let per_contact = cfg.search_distance / cfg.approach_speed_min + cfg.lift_timeout + 2.0 * cfg.blend_time;
+    ((duration + contacts * per_contact + 2.0) / dt).ceil() as usize
+}
+
+/// Replays `program` on `driver` (already at the start pose, see
+/// [`start_pose`]) with the arm model `arm`; returns the trace (truncated to
+/// the ticks run; `trace.end` says why it ended).
+pub fn replay<D: Driver>(
+    driver: &mut D,
+    arm: &ArmModel,
+    program: &TaskProgram,
+    setup: &ReplaySetup,
+    mode: ReplayMode,
+) -> Result<Trace> {
+    let n = arm.n();
+    if setup.rotor_inertia.len() != n {
+        return Err(CoreError::shape(
+            "rotor_inertia",
+            format!("({n},)"),
+            format!("({},)", setup.rotor_inertia.len()),
+        ));
+    }
+    let ratio = setup.feedback_ratio;
+    if !(ratio.is_finite() && ratio >= 1.0) {
+        return Err(CoreError::data(
+            "feedback_ratio",
+            None,
+            format!("must be finite and >= 1 (B/B0), got {ratio}"),
+        ));
+    }
+    let feedback = if ratio == 1.0 || setup.rotor_inertia.iter().any(|b| *b <= 0.0) {
+        TorqueFeedback::off(n)
+    } else {
+        let b0: Vec<f64> = setup.rotor_inertia.iter().map(|b| b / ratio).collect();
+        TorqueFeedback::try_new(&setup.rotor_inertia, &b0)?
+    };
+    let safety = Safety::try_new(setup.limits, n)?;
+    let gains = ImpedanceGains::isotropic(1000.0, 60.0)?;
+    let mut controller = ArmController::try_new(CartesianImpedance::new(arm.clone(), gains), feedback, safety)?;
+    let dt = driver.period();
+    let (mut supervisor, ticks): (Box<dyn Supervisor>, usize) = match mode {
+        ReplayMode::Program(cfg) => {
+            let ticks = horizon(program, &cfg, dt);
+            (Box::new(ProgramReplay::try_new(program.clone(), cfg)?), ticks)
+        }
+        ReplayMode::Playback { stiffness } => {
+            let ticks = horizon(program, &ReplayConfig::default(), dt);
+            (Box::new(Playback::try_new(program, stiffness)?), ticks)
+        }
+    };
+    let mut trace = Trace::with_capacity(n, ticks);
+    run(driver, &mut controller, supervisor.as_mut(), &mut trace)?;
+    trace.truncate();
+    Ok(trace)
+}

@@ -1,0 +1,412 @@
+//! The segmented replay of a task program (DESIGN.md § Task program,
+//! § Execution; the poster's "segmented replay"): a [`Supervisor`] that
+//! walks the program's segments and switches the controller between
+//!
+//! - **free**: the demonstrated path under stiff position control (blended
+//!   in from wherever the segment starts); before a contact the segment is
+//!   *guarded*: as soon as the measured force along the next contact's
+//!   inward normal exceeds `f_on` (hysteresis with dwell) the contact begins;
+//! - **approach**: if the path ends before the surface is felt, the tip
+//!   keeps moving along the demonstrated touch-down direction at the
+//!   demonstrated speed, up to `search_distance`; found nothing → **retract**
+//!   to where the search began and stop with a reason;
+//! - **contact**: force control along the constrained directions (low or
+//!   zero stiffness, the demonstrated normal force as feed-forward plus an
+//!   integral term on the measured force) and stiff position control along
+//!   the surface following the demonstrated tangential path; time restarts
+//!   at the detected onset, so the force profile is aligned with the touch;
+//! - **lift**: after the demonstrated push, stiff control moving out along
+//!   the normal until the force falls below `f_off` (the hysteresis), then
+//!   the next free segment.
+//!
+//! The trace's mode label is `segment << 4 | phase` ([`Phase::code`]).
+//! Nothing here allocates per tick.
+
+use super::config::ReplayConfig;
+use super::interp::{min_jerk, path_at, scalar_at};
+use super::plan::{plan, SegmentPlan};
+use crate::control::{ContactMode, Hysteresis, ImpedanceGains, Setpoint};
+use crate::error::Result;
+use crate::model::JointVector;
+use crate::program::{SegmentKind, TaskProgram};
+use crate::rollout::{Command, Flow, Observation, Supervisor};
+use nalgebra::{Matrix3, Vector3};
+
+/// The run ended after the last segment.
+pub const COMPLETE: &str = "program complete";
+/// The guarded approach found no surface.
+pub const NO_CONTACT: &str = "no contact found within the search distance: retracted";
+/// The force never fell below `f_off` while lifting.
+pub const NO_LIFT_OFF: &str = "lift-off not detected: the force stayed above f_off";
+
+/// Time the arm settles at the end of the last path before the run ends, s.
+const SETTLE: f64 = 0.2;
+
+/// The executor's phase within a segment (the low 4 bits of the trace's mode).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Phase {
+    Free {
+        offset: Vector3<f64>,
+    },
+    Approach {
+        from: Vector3<f64>,
+    },
+    Contact {
+        offset: Vector3<f64>,
+        anchor: Vector3<f64>,
+        integral: f64,
+    },
+    Lift {
+        from: Vector3<f64>,
+    },
+    Retract {
+        from: Vector3<f64>,
+        to: Vector3<f64>,
+    },
+}
+
+impl Phase {
+    /// 0 free, 1 approach, 2 contact, 3 lift, 4 retract.
+    fn code(&self) -> u32 {
+        match self {
+            Phase::Free { .. } => 0,
+            Phase::Approach { .. } => 1,
+            Phase::Contact { .. } => 2,
+            Phase::Lift { .. } => 3,
+            Phase::Retract { .. } => 4,
+        }
+    }
+}
+
+/// Replays a [`TaskProgram`] (see the module docs).
+#[derive(Clone, Debug)]
+pub struct ProgramReplay {
+    program: TaskProgram,
+    plans: Vec<SegmentPlan>,
+    cfg: ReplayConfig,
+    f_on: f64,
+    hysteresis: Hysteresis,
+    seg: usize,
+    phase: Option<Phase>,
+    t0: f64,
+    last_t: Option<f64>,
+    hints: [usize; 2],
+}
+
+impl ProgramReplay {
+    /// A replay of `program` (validated here) with `cfg`.
+    pub fn try_new(program: TaskProgram, cfg: ReplayConfig) -> Result<Self> {
+        program.validate()?;
+        cfg.validate()?;
+        let a = &program.analysis;
+        let f_on = cfg.f_on.unwrap_or(a.f_on);
+        let f_off = cfg.f_off.unwrap_or(a.f_off);
+        let hysteresis = Hysteresis::try_new(f_on, f_off, cfg.dwell.unwrap_or(a.dwell))?;
+        let plans = plan(&program, f_on, [cfg.approach_speed_min, cfg.approach_speed_max]);
+        Ok(ProgramReplay {
+            program,
+            plans,
+            cfg,
+            f_on,
+            hysteresis,
+            seg: 0,
+            phase: None,
+            t0: 0.0,
+            last_t: None,
+            hints: [0; 2],
+        })
+    }
+
+    /// The program being replayed.
+    pub fn program(&self) -> &TaskProgram {
+        &self.program
+    }
+
+    /// Demonstration time of the current segment at run time `t`.
+    fn tau(&self, t: f64) -> f64 {
+        self.program.segments[self.seg].t_start + (t - self.t0)
+    }
+
+    fn enter(&mut self, seg: usize, phase: Phase, obs: &Observation, cmd: &mut Command<'_>) {
+        self.seg = seg;
+        self.t0 = obs.t;
+        self.hints = [0; 2];
+        let p = &self.plans[seg];
+        let (frame, stiffness, constrained) = match phase {
+            Phase::Contact { .. } => {
+                let (kt, kc) = (self.cfg.tangential_stiffness, self.cfg.constrained_stiffness);
+                let s = std::array::from_fn(|i| if i >= 3 - p.constrained { kc } else { kt });
+                (p.frame, s, p.constrained)
+            }
+            _ => (Matrix3::identity(), [self.cfg.free_stiffness; 3], 0),
+        };
+        let damping = ContactDamping {
+            fixed: self.cfg.constrained_damping,
+            ratio: self.cfg.contact_damping_ratio,
+            stiffness: p.stiffness,
+        };
+        set_gains(cmd, &obs.state.q, frame, stiffness, constrained, damping);
+        self.phase = Some(phase);
+    }
+
+    fn enter_free(&mut self, seg: usize, obs: &Observation, cmd: &mut Command<'_>) {
+        let s = &self.program.segments[seg];
+        let offset = obs.tip - Vector3::from(s.path.p[0]);
+        self.enter(seg, Phase::Free { offset }, obs, cmd);
+    }
+
+    fn enter_contact(&mut self, seg: usize, obs: &Observation, cmd: &mut Command<'_>) {
+        let path = &self.program.segments[seg].contact.as_ref().map(|c| &c.tangential_path);
+        let start = path.map_or(obs.tip, |p| Vector3::from(p.p[0]));
+        let free = free_projector(&self.plans[seg]);
+        let offset = free * (obs.tip - start);
+        let phase = Phase::Contact {
+            offset,
+            anchor: obs.tip,
+            integral: 0.0,
+        };
+        self.enter(seg, phase, obs, cmd);
+        self.hysteresis.reset(ContactMode::Contact);
+    }
+
+    /// The next segment after `seg` ends, or the end of the run.
+    fn advance(&mut self, obs: &Observation, cmd: &mut Command<'_>) -> Flow {
+        let next = self.seg + 1;
+        match self.program.segments.get(next).map(|s| s.kind) {
+            None => Flow::Finish(COMPLETE),
+            Some(SegmentKind::Free) => {
+                self.enter_free(next, obs, cmd);
+                Flow::Continue
+            }
+            Some(SegmentKind::Contact) => {
+                self.enter_contact(next, obs, cmd);
+                Flow::Continue
+            }
+        }
+    }
+
+    /// The measured push along the inward normal of the current or next contact, N.
+    fn push(&self, obs: &Observation) -> f64 {
+        -obs.state.force.dot(&self.plans[self.seg].normal)
+    }
+
+    fn free_tick(&mut self, offset: Vector3<f64>, obs: &Observation, cmd: &mut Command<'_>) -> Flow {
+        let (s, p) = (&self.program.segments[self.seg], &self.plans[self.seg]);
+        let tau = self.tau(obs.t);
+        let (x, v) = path_at(&s.path.t, &s.path.p, tau, &mut self.hints[0]);
+        let (b, db) = min_jerk(obs.t - self.t0, self.cfg.blend_time);
+        cmd.setpoint = Setpoint {
+            position: x + offset * (1.0 - b),
+            velocity: v - offset * db,
+            force: Vector3::zeros(),
+        };
+        let t_end = s.t_end;
+        if p.approach.is_some() {
+            if self.hysteresis.mode() == ContactMode::Contact {
+                return self.advance(obs, cmd);
+            }
+            if tau >= t_end {
+                let from = cmd.setpoint.position;
+                self.enter(self.seg, Phase::Approach { from }, obs, cmd);
+            }
+        } else if tau >= t_end + SETTLE {
+            return self.advance(obs, cmd);
+        }
+        Flow::Continue
+    }
+
+    fn contact_tick(&mut self, obs: &Observation, cmd: &mut Command<'_>) -> Flow {
+        let Some(Phase::Contact {
+            offset,
+            anchor,
+            mut integral,
+        }) = self.phase
+        else {
+            return Flow::Continue;
+        };
+        let (s, p) = (&self.program.segments[self.seg], &self.plans[self.seg]);
+        let Some(c) = s.contact.as_ref() else {
+            return Flow::Continue;
+        };
+        let tau = self.tau(obs.t);
+        let path = &c.tangential_path;
+        let (x, v) = path_at(&path.t, &path.p, tau, &mut self.hints[0]);
+        let (b, db) = min_jerk(obs.t - self.t0, self.cfg.blend_time);
+        let free = free_projector(p);
+        let constrained = Matrix3::identity() - free;
+        let demanded = scalar_at(&c.force_profile.t, &c.force_profile.force, tau, &mut self.hints[1]);
+        let wanted = demanded.max(self.f_on);
+        let dt = self.last_t.map_or(0.0, |l| (obs.t - l).max(0.0));
+        let limit = 0.5 * p.peak_force + 2.0;
+        integral = (integral + self.cfg.force_integral_gain * dt * (wanted - self.push(obs))).clamp(-limit, limit);
+        cmd.setpoint = Setpoint {
+            position: free * (x + offset * (1.0 - b)) + constrained * anchor,
+            velocity: free * (v - offset * db),
+            force: -p.normal * (wanted + integral),
+        };
+        self.phase = Some(Phase::Contact {
+            offset,
+            anchor,
+            integral,
+        });
+        if tau < p.release {
+            return Flow::Continue;
+        }
+        match self.program.segments.get(self.seg + 1).map(|n| n.kind) {
+            Some(SegmentKind::Contact) => self.advance(obs, cmd),
+            _ => {
+                let from = obs.tip;
+                self.enter(self.seg, Phase::Lift { from }, obs, cmd);
+                Flow::Continue
+            }
+        }
+    }
+}
+
+impl Supervisor for ProgramReplay {
+    fn tick(&mut self, obs: &Observation, cmd: &mut Command<'_>) -> Flow {
+        let dt = self.last_t.map_or(0.0, |l| (obs.t - l).max(0.0));
+        if self.phase.is_none() {
+            match self.program.segments[0].kind {
+                SegmentKind::Free => self.enter_free(0, obs, cmd),
+                SegmentKind::Contact => {
+                    // Starting in contact: search for the surface along −n first.
+                    self.plans[0].approach = Some(-self.plans[0].normal);
+                    self.enter(0, Phase::Approach { from: obs.tip }, obs, cmd);
+                }
+            }
+        }
+        self.hysteresis.update(dt, self.push(obs));
+        let elapsed = obs.t - self.t0;
+        let flow = match self.phase.unwrap_or(Phase::Free {
+            offset: Vector3::zeros(),
+        }) {
+            Phase::Free { offset } => self.free_tick(offset, obs, cmd),
+            Phase::Approach { from } => {
+                let p = &self.plans[self.seg];
+                let dir = p.approach.unwrap_or(-p.normal);
+                let travelled = (p.approach_speed * elapsed).min(self.cfg.search_distance);
+                cmd.setpoint = Setpoint::at(from + dir * travelled);
+                if travelled < self.cfg.search_distance {
+                    cmd.setpoint.velocity = dir * p.approach_speed;
+                }
+                if self.hysteresis.mode() == ContactMode::Contact {
+                    let seg = if self.program.segments[self.seg].kind == SegmentKind::Contact {
+                        self.seg
+                    } else {
+                        self.seg + 1
+                    };
+                    self.enter_contact(seg, obs, cmd);
+                } else if travelled >= self.cfg.search_distance {
+                    let to = from;
+                    self.enter(
+                        self.seg,
+                        Phase::Retract {
+                            from: cmd.setpoint.position,
+                            to,
+                        },
+                        obs,
+                        cmd,
+                    );
+                }
+                Flow::Continue
+            }
+            Phase::Contact { .. } => self.contact_tick(obs, cmd),
+            Phase::Lift { from } => {
+                let n = self.plans[self.seg].normal;
+                cmd.setpoint = Setpoint::at(from + n * (self.cfg.lift_speed * elapsed));
+                cmd.setpoint.velocity = n * self.cfg.lift_speed;
+                if self.hysteresis.mode() == ContactMode::Free {
+                    self.advance(obs, cmd)
+                } else if elapsed > self.cfg.lift_timeout {
+                    Flow::Finish(NO_LIFT_OFF)
+                } else {
+                    Flow::Continue
+                }
+            }
+            Phase::Retract { from, to } => {
+                let span = (to - from).norm();
+                let duration = span / self.cfg.approach_speed_max.max(1e-3);
+                let (b, db) = min_jerk(elapsed, duration);
+                cmd.setpoint = Setpoint {
+                    position: from + (to - from) * b,
+                    velocity: (to - from) * db,
+                    force: Vector3::zeros(),
+                };
+                if elapsed >= duration + SETTLE {
+                    Flow::Finish(NO_CONTACT)
+                } else {
+                    Flow::Continue
+                }
+            }
+        };
+        self.last_t = Some(obs.t);
+        let code = self.phase.map_or(0, |p| p.code());
+        cmd.mode = ((self.seg as u32) << 4) | code;
+        flow
+    }
+}
+
+/// The projector onto a contact's free directions (`I` when free).
+fn free_projector(p: &SegmentPlan) -> Matrix3<f64> {
+    let mut m = Matrix3::zeros();
+    for i in 0..3 - p.constrained {
+        let e = p.frame.column(i);
+        m += e * e.transpose();
+    }
+    m
+}
+
+/// How the constrained directions of a contact are damped.
+#[derive(Clone, Copy, Debug)]
+struct ContactDamping {
+    /// A fixed damping, N·s/m, if configured.
+    fixed: Option<f64>,
+    /// Otherwise the contact mode's damping ratio…
+    ratio: f64,
+    /// … on the surface's estimated stiffness, N/m.
+    stiffness: f64,
+}
+
+/// Fallback when the surface's stiffness is unknown, N/m (a stiff table).
+const DEFAULT_SURFACE_STIFFNESS: f64 = 2e4;
+
+/// Switches the controller to `stiffness` in `frame`, critically damped with
+/// the arm's apparent mass `m` at `q` along each axis; the last
+/// `constrained` axes get the contact damping `2 ζ √(K m)` (or the fixed one).
+fn set_gains(
+    cmd: &mut Command<'_>,
+    q: &JointVector,
+    frame: Matrix3<f64>,
+    stiffness: [f64; 3],
+    constrained: usize,
+    contact: ContactDamping,
+) {
+    let model = cmd.controller.impedance().model();
+    let k = model.kinematics(q);
+    let lambda_inv = model.task_inertia_inverse(&k);
+    let mass = |i: usize| -> f64 {
+        let Some(l) = lambda_inv else { return 1.0 };
+        let u = frame.column(i);
+        let inv = (u.transpose() * l * u)[0];
+        if inv > 1e-9 * l.norm() {
+            1.0 / inv
+        } else {
+            0.0
+        }
+    };
+    let mut damping: [f64; 3] = std::array::from_fn(|i| ImpedanceGains::damping_for_ratio(stiffness[i], 1.0, mass(i)));
+    let surface = if contact.stiffness > 0.0 {
+        contact.stiffness
+    } else {
+        DEFAULT_SURFACE_STIFFNESS
+    };
+    for (i, d) in damping.iter_mut().enumerate().skip(3 - constrained) {
+        *d = contact
+            .fixed
+            .unwrap_or_else(|| ImpedanceGains::damping_for_ratio(surface, contact.ratio, mass(i)));
+    }
+    if let Ok(g) = ImpedanceGains::try_new(frame, stiffness, damping) {
+        cmd.controller.impedance_mut().set_gains(g);
+    }
+}
