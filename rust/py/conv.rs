@@ -2,6 +2,8 @@
 //! for dtype and shape, made contiguous), NumPy arrays out, and the mapping
 //! of [`CoreError`] onto the `segreplay.errors` exception tree.
 
+pub mod program;
+
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{Element, IntoPyArray, PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
