@@ -1,7 +1,8 @@
 //! With Coulomb friction the raw force direction while wiping is tilted by
 //! `atan μ` (17° at μ = 0.3, 31° at μ = 0.6), and friction leaks into the
 //! fitted K at stroke reversals; the normal (right singular vectors, clean
-//! windows) stays within 2°.
+//! windows, refined on the rows `nᵀK` of the normal force) stays within
+//! 0.5°.
 #[path = "support/contact_cases.rs"]
 mod contact_cases;
 use contact_cases::*;
@@ -29,6 +30,9 @@ fn friction_tilts_the_force_not_the_normal() {
         assert!(raw_tilt > 0.9 * mu.atan().to_degrees(), "mu {mu}: raw tilt {raw_tilt}");
         let s = score(&cfg, &demo, &prog);
         assert_targets(&format!("mu {mu}"), &s);
+        // Well inside the 2° target: the refinement on the normal-force row
+        // removes what friction leaks into K (without it: ~0.5–0.9°).
+        assert!(s.normal_error_deg < 0.5, "mu {mu}: {s:?}");
     }
 }
 

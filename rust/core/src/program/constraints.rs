@@ -150,25 +150,33 @@ pub fn aggregate(svds: &[Option<WindowSvd>], k: &[[[f64; 3]; 3]], idx: &[usize],
             }
         }
     }
-    // The constrained subspace E: the top c eigenvectors of the mean.
-    let sub = svd3(&s_mean);
-    // Within it, the principal directions of E Eᵀ sym(K̄) E Eᵀ: friction
-    // acts along the sliding direction, which is orthogonal to every
-    // constrained direction, so it drops out of this projection (it does not
-    // drop out of KᵀK: in an edge it would rotate V by ~μ² k₁k₂/(k₁² − k₂²)).
+    // The constrained subspace E, first guess: the top c eigenvectors of the mean.
+    let mut e: Vec<[f64; 3]> = svd3(&s_mean).vt[..c].to_vec();
     let mut k_mean = [[0.0; 3]; 3];
     for &(i, _) in &cand {
         for a in 0..3 {
             for b in 0..3 {
-                k_mean[a][b] += 0.5 * (k[i][a][b] + k[i][b][a]) / cand.len() as f64;
+                k_mean[a][b] += k[i][a][b] / cand.len() as f64;
             }
         }
     }
-    let proj: [[f64; 3]; 3] =
-        std::array::from_fn(|a| std::array::from_fn(|b| (0..c).map(|j| sub.vt[j][a] * sub.vt[j][b]).sum()));
-    let pk = mat_mul(&mat_mul(&proj, &k_mean), &proj);
-    let dec = svd3(&pk);
-    let directions: Vec<[f64; 3]> = if c == 1 { vec![sub.vt[0]] } else { dec.vt[..c].to_vec() };
+    // Refinement on the constrained force components: the rows Eᵀ K. Friction
+    // and its leakage act along the surface (orthogonal to E), so the row
+    // space of E Eᵀ K is the constraint's however large they are; an error ε
+    // in E comes back as O(ε · leak / k), so two or three passes converge.
+    let projector = |e: &[[f64; 3]]| -> [[f64; 3]; 3] {
+        std::array::from_fn(|a| std::array::from_fn(|b| e.iter().map(|d| d[a] * d[b]).sum()))
+    };
+    for _ in 0..4 {
+        e = svd3(&mat_mul(&projector(&e), &k_mean)).vt[..c].to_vec();
+    }
+    // Within E, the principal directions of E Eᵀ sym(K̄) E Eᵀ (friction drops
+    // out of this projection too; it does not drop out of KᵀK: in an edge
+    // with friction along it, V of K mixes the normals by ~μ² k₁k₂/(k₁² − k₂²)).
+    let sym: [[f64; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| 0.5 * (k_mean[a][b] + k_mean[b][a])));
+    let proj = projector(&e);
+    let pk = mat_mul(&mat_mul(&proj, &sym), &proj);
+    let directions: Vec<[f64; 3]> = if c == 1 { e } else { svd3(&pk).vt[..c].to_vec() };
     let stiffness = directions
         .iter()
         .map(|d| {
