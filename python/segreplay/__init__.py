@@ -11,7 +11,7 @@ The numerics run in a Rust core (``segreplay._core``) with the GIL released.
 
 from __future__ import annotations
 
-from . import _core
+from . import _core, datasets
 from .demonstration import Demonstration
 from .errors import DataError, SegreplayError
 from .estimation import (
@@ -22,6 +22,7 @@ from .estimation import (
     rolling_wls_diagnostics,
 )
 from .linalg import svd3
+from .program import SegmentationAnalysis, TaskProgram, segment
 
 __version__: str = _core.__version__
 
@@ -29,11 +30,14 @@ __all__ = [
     "DataError",
     "Demonstration",
     "ImpedanceEstimate",
+    "SegmentationAnalysis",
     "SegreplayError",
+    "TaskProgram",
     "WlsDiagnostics",
     "__version__",
     "estimate_impedance",
     "rolling_wls",
     "rolling_wls_diagnostics",
+    "segment",
     "svd3",
 ]

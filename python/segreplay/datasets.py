@@ -7,13 +7,18 @@ Every generator takes a ``seed`` and is deterministic for it
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import _core
 from .errors import DataError
 
-__all__ = ["SyntheticImpedance", "synthetic_impedance"]
+if TYPE_CHECKING:
+    from .demonstration import Demonstration
+
+__all__ = ["SyntheticImpedance", "synthetic_contact_task", "synthetic_impedance"]
 
 Array = NDArray[np.float64]
 
@@ -343,3 +348,142 @@ def _orthonormal(x: ArrayLike, field: str) -> Array:
     if np.abs(arr.T @ arr - np.eye(3)).max() > 1e-9:
         raise DataError(f"{field}: the columns must be orthonormal", field)
     return arr
+
+
+#: Contact parameters of the default synthetic surface.
+CONTACT_STIFFNESS: float = 2e4
+CONTACT_DAMPING: float = 50.0
+CONTACT_FRICTION: float = 0.3
+
+
+def _plane(point: ArrayLike, normal: ArrayLike, stiffness: float = CONTACT_STIFFNESS) -> dict[str, Any]:
+    n = _vector(normal, "normal")
+    return {
+        "point": _vector(point, "point").tolist(),
+        "normal": (n / np.linalg.norm(n)).tolist(),
+        "stiffness": stiffness,
+        "damping": CONTACT_DAMPING,
+        "friction": CONTACT_FRICTION,
+    }
+
+
+def contact_surfaces(scenario: str = "table", tilt_deg: float = 10.0) -> list[dict[str, Any]]:
+    """The planes of a named scenario, as in the environment JSON (``point``, ``normal``, ...).
+
+    ``"table"``: horizontal at z = 0.12 m; ``"tilted"``: the same tilted by
+    ``tilt_deg`` about y; ``"wall"``: vertical at x = 0.6 m facing −x;
+    ``"edge"``: the table and a wall (1e4 N/m) meeting at x = 0.6 m.
+    """
+    if scenario == "table":
+        return [_plane((0.45, 0.0, 0.12), (0.0, 0.0, 1.0))]
+    if scenario == "tilted":
+        r = np.radians(tilt_deg)
+        return [_plane((0.45, 0.0, 0.12), (-np.sin(r), 0.0, np.cos(r)))]
+    if scenario == "wall":
+        return [_plane((0.6, 0.0, 0.3), (-1.0, 0.0, 0.0))]
+    if scenario == "edge":
+        return [_plane((0.45, 0.0, 0.12), (0.0, 0.0, 1.0)), _plane((0.6, 0.0, 0.12), (-1.0, 0.0, 0.0), 1e4)]
+    raise DataError(f"scenario: expected table, tilted, wall or edge, got {scenario!r}", "scenario")
+
+
+def synthetic_contact_task(
+    seed: int = 0,
+    *,
+    scenario: str = "table",
+    tilt_deg: float = 10.0,
+    surfaces: list[dict[str, Any]] | None = None,
+    rate: float = 1000.0,
+    force_noise: float = 0.05,
+    position_noise: float = 2e-6,
+    force_bias: ArrayLike = (0.0, 0.0, 0.0),
+    force_range: tuple[float, float] = (5.0, 15.0),
+    strokes: int = 4,
+    stroke_length: float = 0.1,
+    stroke_time: float = 1.0,
+    lateral_amplitude: float | None = None,
+    stick_velocity: float = 1e-3,
+    approach_height: float = 0.08,
+    contacts: int = 1,
+) -> Demonstration:
+    """An analytic wiping demonstration with known contact, normal and stiffness.
+
+    A tip guided like a person: rest, approach (minimum jerk), press with a
+    force varying smoothly within ``force_range``, ``strokes`` wiping strokes
+    back and forth, lift, return, rest; ``contacts`` such touches. Each plane
+    pushes back with ``max(0, k δ + d δ̇)`` along its normal and drags with
+    Coulomb friction ``μ F`` along the sliding velocity (smooth stick below
+    ``stick_velocity``); pressing is kinematic, so the force profile becomes
+    micro-motion into the surface. Computed in Rust
+    (``segreplay::datasets::contact_task``), independent of the estimator.
+
+    Parameters
+    ----------
+    seed : int
+        Seed of the noise and of the force-profile and wobble phases.
+    scenario, tilt_deg
+        Named surfaces (see :func:`contact_surfaces`) unless ``surfaces`` is
+        given: one or two planes as dicts with ``point``, ``normal``,
+        ``stiffness`` (N/m), ``damping`` (N·s/m), ``friction`` (μ).
+    rate : float
+        Sample rate, Hz.
+    force_noise, position_noise : float
+        White noise σ per axis, N and m.
+    force_bias : 3 floats
+        Constant force-sensor bias, N.
+    lateral_amplitude : float, optional
+        Sideways wobble, m (default 2 mm on one plane, 0.1 mm in an edge).
+
+    Returns
+    -------
+    Demonstration
+        With ``truth``: ``contact_intervals`` (s, first and last sample with
+        penetration > 0, inclusive), ``surface_normal``, ``surface_point``,
+        ``stiffness`` (of the first surface), ``surfaces`` (all of them),
+        ``force_bias``, ``scenario``.
+    """
+    from .demonstration import Demonstration
+
+    surf = contact_surfaces(scenario, tilt_deg) if surfaces is None else surfaces
+    if not isinstance(surf, list) or not 1 <= len(surf) <= 2:
+        raise DataError("surfaces: expected a list of one or two planes", "surfaces")
+    try:
+        points = np.array([s["point"] for s in surf], dtype=np.float64).reshape(-1, 3)
+        normals = np.array([s["normal"] for s in surf], dtype=np.float64).reshape(-1, 3)
+        params = {k: [float(s[k]) for s in surf] for k in ("stiffness", "damping", "friction")}
+    except (KeyError, TypeError, ValueError) as e:
+        raise DataError(f"surfaces: each plane needs point, normal, stiffness, damping, friction ({e})", "surfaces") from None
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    bias = _vector(force_bias, "force_bias")
+    d = _core.synthetic_contact_task(
+        points,
+        normals,
+        params["stiffness"],
+        params["damping"],
+        params["friction"],
+        _positive(rate, "rate"),
+        int(seed),
+        _nonnegative(force_noise, "force_noise"),
+        _nonnegative(position_noise, "position_noise"),
+        tuple(bias.tolist()),
+        (float(force_range[0]), float(force_range[1])),
+        int(strokes),
+        _positive(stroke_length, "stroke_length"),
+        _positive(stroke_time, "stroke_time"),
+        None if lateral_amplitude is None else _nonnegative(lateral_amplitude, "lateral_amplitude"),
+        _positive(stick_velocity, "stick_velocity"),
+        _positive(approach_height, "approach_height"),
+        int(contacts),
+    )
+    truth = {
+        "scenario": scenario if surfaces is None else "custom",
+        "contact_intervals": d["contact_intervals"],
+        "surface_normal": normals[0].tolist(),
+        "surface_point": points[0].tolist(),
+        "stiffness": params["stiffness"][0],
+        "surfaces": [
+            {"point": points[i].tolist(), "normal": normals[i].tolist(), **{k: v[i] for k, v in params.items()}}
+            for i in range(len(surf))
+        ],
+        "force_bias": bias.tolist(),
+    }
+    return Demonstration(t=d["t"], p=d["p"], f=d["f"], truth=truth)

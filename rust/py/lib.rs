@@ -8,6 +8,7 @@
 mod conv;
 mod estimation;
 mod linalg;
+mod program;
 
 use pyo3::prelude::*;
 
@@ -17,5 +18,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     linalg::register(m)?;
     estimation::register(m)?;
+    program::register(m)?;
     Ok(())
 }

@@ -1,0 +1,697 @@
+"""Task programs: a demonstration cut into free and contact segments.
+
+:func:`segment` runs the Rust segmentation (GIL released) and returns a
+:class:`TaskProgram`; :meth:`TaskProgram.save` / :meth:`TaskProgram.load`
+write and read its JSON form (``"format": "segreplay.program"``,
+``"version": 1``; see :data:`SCHEMA_KEYS` and ``DESIGN.md``). Loading
+validates against the schema: an unknown format or version, a missing or
+unknown key, a wrong type, NaN/inf, a non-unit normal, non-increasing times
+or an empty program raise :class:`~segreplay.errors.DataError` with a one-line
+message naming the field (``segments[2].normal``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path as FsPath
+from typing import Any, Literal, overload
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _core
+from .demonstration import check_rows, check_time
+from .errors import DataError
+from .fileio import atomic_path
+
+__all__ = [
+    "FORMAT",
+    "SCHEMA_KEYS",
+    "VERSION",
+    "AnalysisParameters",
+    "Exit",
+    "ForceProfile",
+    "Path",
+    "Segment",
+    "SegmentationAnalysis",
+    "Source",
+    "TaskProgram",
+    "segment",
+]
+
+FORMAT = "segreplay.program"
+VERSION = 1
+UNIT_TOL = 1e-6
+
+ANALYSIS_KEYS = (
+    "f_on",
+    "f_off",
+    "dwell",
+    "window",
+    "model",
+    "constrained_ratio",
+    "min_segment",
+    "onset_sigmas",
+    "force_bias",
+    "force_noise",
+    "sample_rate",
+    "path_rate",
+)
+FREE_KEYS = ("kind", "t_start", "t_end", "path", "exit")
+CONTACT_KEYS = (
+    *FREE_KEYS,
+    "normal",
+    "constrained_directions",
+    "stiffness_estimate",
+    "direction_stiffness",
+    "identified",
+    "force_profile",
+    "tangential_path",
+)
+EXIT_KEYS: dict[str, tuple[str, ...]] = {
+    "force_above": ("type", "threshold", "direction"),
+    "force_below": ("type", "threshold", "dwell"),
+    "path_end": ("type",),
+    "time": ("type", "duration"),
+}
+#: Every key of the JSON form, per object (all required; no others allowed).
+SCHEMA_KEYS: dict[str, tuple[str, ...]] = {
+    "program": ("format", "version", "start_pose", "source", "analysis", "segments"),
+    "source": ("sha256", "path"),
+    "analysis": ANALYSIS_KEYS,
+    "segment (free)": FREE_KEYS,
+    "segment (contact)": CONTACT_KEYS,
+    "path": ("t", "p"),
+    "force_profile": ("t", "force"),
+    **{f"exit ({k})": v for k, v in EXIT_KEYS.items()},
+}
+
+Array = NDArray[np.float64]
+
+
+# ------------------------------------------------------------------ checking
+
+
+def _fail(field: str, reason: str) -> DataError:
+    return DataError(f"{field}: {reason}", field)
+
+
+def _obj(x: Any, field: str, keys: tuple[str, ...]) -> dict[str, Any]:
+    if not isinstance(x, dict):
+        raise _fail(field, f"expected an object, got {type(x).__name__}")
+    for k in keys:
+        if k not in x:
+            raise _fail(f"{field}.{k}" if field else k, "missing")
+    extra = [k for k in x if k not in keys]
+    if extra:
+        raise _fail(f"{field}.{extra[0]}" if field else str(extra[0]), "unknown key")
+    return x
+
+
+def _num(x: Any, field: str, minimum: float | None = None, positive: bool = False) -> float:
+    if isinstance(x, bool) or not isinstance(x, int | float):
+        raise _fail(field, f"expected a number, got {type(x).__name__}")
+    v = float(x)
+    if not math.isfinite(v):
+        raise _fail(field, f"non-finite value {v}")
+    if minimum is not None and v < minimum:
+        raise _fail(field, f"must be >= {minimum}, got {v!r}")
+    if positive and v <= 0:
+        raise _fail(field, f"must be > 0, got {v!r}")
+    return v
+
+
+def _vec3(x: Any, field: str, unit: bool = False) -> Array:
+    if not isinstance(x, list | tuple | np.ndarray) or len(x) != 3:
+        raise _fail(field, "expected 3 numbers")
+    v = np.array([_num(c, f"{field}[{i}]") for i, c in enumerate(x)], dtype=np.float64)
+    if unit and abs(float(np.linalg.norm(v)) - 1.0) > UNIT_TOL:
+        raise _fail(field, f"must be a unit vector, has norm {float(np.linalg.norm(v))!r}")
+    return v
+
+
+def _times(x: Any, field: str, t_start: float, t_end: float) -> Array:
+    if not isinstance(x, list | tuple | np.ndarray) or len(x) == 0:
+        raise _fail(field, "expected a non-empty list of times")
+    t = np.array([_num(c, f"{field}[{i}]") for i, c in enumerate(x)], dtype=np.float64)
+    steps = np.diff(t)
+    if (steps <= 0).any():
+        i = int(np.argmax(steps <= 0)) + 1
+        raise DataError(f"{field}[{i}]: times not strictly increasing", field, i)
+    slack = 1e-9 * (1.0 + abs(t_end))
+    out = (t < t_start - slack) | (t > t_end + slack)
+    if out.any():
+        i = int(np.argmax(out))
+        raise DataError(f"{field}[{i}]: time {t[i]!r} outside the segment [{t_start!r}, {t_end!r}]", field, i)
+    return t
+
+
+def _path(x: Any, field: str, t_start: float, t_end: float) -> Path:
+    d = _obj(x, field, ("t", "p"))
+    t = _times(d["t"], f"{field}.t", t_start, t_end)
+    p = d["p"]
+    if not isinstance(p, list | tuple | np.ndarray) or len(p) != len(t):
+        raise _fail(f"{field}.p", f"expected {len(t)} positions (one per time)")
+    pts = np.array([_vec3(q, f"{field}.p[{i}]") for i, q in enumerate(p)], dtype=np.float64).reshape(-1, 3)
+    return Path(t=t, p=pts)
+
+
+def _exit(x: Any, field: str) -> Exit:
+    if not isinstance(x, dict):
+        raise _fail(field, f"expected an object, got {type(x).__name__}")
+    kind = x.get("type")
+    if kind not in EXIT_KEYS:
+        raise _fail(f"{field}.type", f"expected one of {', '.join(EXIT_KEYS)}, got {kind!r}")
+    _obj(x, field, EXIT_KEYS[kind])
+    if kind == "force_above":
+        return Exit(
+            kind,
+            threshold=_num(x["threshold"], f"{field}.threshold", 0.0),
+            direction=tuple(_vec3(x["direction"], f"{field}.direction", unit=True).tolist()),  # type: ignore[arg-type]
+        )
+    if kind == "force_below":
+        return Exit(
+            kind,
+            threshold=_num(x["threshold"], f"{field}.threshold", 0.0),
+            dwell=_num(x["dwell"], f"{field}.dwell", 0.0),
+        )
+    if kind == "time":
+        return Exit(kind, duration=_num(x["duration"], f"{field}.duration", positive=True))
+    return Exit(kind)
+
+
+# ------------------------------------------------------------------ types
+
+
+@dataclass(frozen=True, eq=False)
+class Path:
+    """A sampled path: ``t`` (M,) s, strictly increasing; ``p`` (M, 3) m, base frame."""
+
+    t: Array
+    p: Array
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"t": self.t.tolist(), "p": self.p.tolist()}
+
+
+@dataclass(frozen=True, eq=False)
+class ForceProfile:
+    """The demonstrated normal force: ``t`` (M,) s; ``force`` (M,) N pushed into the surface, ≥ 0."""
+
+    t: Array
+    force: Array
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"t": self.t.tolist(), "force": self.force.tolist()}
+
+
+ExitType = Literal["force_above", "force_below", "path_end", "time"]
+
+
+@dataclass(frozen=True)
+class Exit:
+    """When the executor leaves a segment.
+
+    ``"force_above"``: the force along ``direction`` (unit) exceeds
+    ``threshold`` N (a guarded move into contact); ``"force_below"``: the
+    normal force stays below ``threshold`` for ``dwell`` s (lift-off);
+    ``"path_end"``; ``"time"``: after ``duration`` s.
+    """
+
+    type: ExitType
+    threshold: float | None = None
+    direction: tuple[float, float, float] | None = None
+    dwell: float | None = None
+    duration: float | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"type": self.type}
+        for k in EXIT_KEYS[self.type][1:]:
+            v = getattr(self, k)
+            d[k] = list(v) if isinstance(v, tuple) else v
+        return d
+
+
+@dataclass(frozen=True, eq=False)
+class Segment:
+    """One segment. Contact segments carry the constraint; free ones leave those fields ``None``.
+
+    Attributes
+    ----------
+    kind : {"free", "contact"}
+    t_start, t_end : float
+        Span in the demonstration, s (contact: force onset to release).
+    path : Path
+        The demonstrated path (decimated to ``analysis.path_rate``).
+    exit : Exit
+    normal : (3,) array
+        Principal constrained direction, unit, out of the surface.
+    constrained_directions : (c, 3) array
+        Orthonormal, ``normal`` first: one per surface (an edge has two).
+    stiffness_estimate : float
+        N/m along ``normal``; ``direction_stiffness`` (c,) along each direction.
+    identified : bool
+        False when the segment was too short or unexcited to identify K
+        (``normal`` then from the mean force, stiffness 0).
+    force_profile : ForceProfile
+    tangential_path : Path
+        ``path`` with its components along the constrained directions fixed at their mean.
+    """
+
+    kind: Literal["free", "contact"]
+    t_start: float
+    t_end: float
+    path: Path
+    exit: Exit
+    normal: Array | None = None
+    constrained_directions: Array | None = None
+    stiffness_estimate: float | None = None
+    direction_stiffness: Array | None = None
+    identified: bool | None = None
+    force_profile: ForceProfile | None = None
+    tangential_path: Path | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {
+            "kind": self.kind,
+            "t_start": self.t_start,
+            "t_end": self.t_end,
+            "path": self.path.to_dict(),
+            "exit": self.exit.to_dict(),
+        }
+        if self.kind == "contact":
+            assert self.normal is not None and self.constrained_directions is not None
+            assert self.direction_stiffness is not None and self.force_profile is not None
+            assert self.tangential_path is not None
+            d["normal"] = self.normal.tolist()
+            d["constrained_directions"] = self.constrained_directions.tolist()
+            d["stiffness_estimate"] = self.stiffness_estimate
+            d["direction_stiffness"] = self.direction_stiffness.tolist()
+            d["identified"] = self.identified
+            d["force_profile"] = self.force_profile.to_dict()
+            d["tangential_path"] = self.tangential_path.to_dict()
+        return d
+
+    @classmethod
+    def from_dict(cls, x: Any, field: str) -> Segment:
+        if not isinstance(x, dict):
+            raise _fail(field, f"expected an object, got {type(x).__name__}")
+        kind = x.get("kind")
+        if kind not in ("free", "contact"):
+            raise _fail(f"{field}.kind", f'expected "free" or "contact", got {kind!r}')
+        _obj(x, field, FREE_KEYS if kind == "free" else CONTACT_KEYS)
+        t0 = _num(x["t_start"], f"{field}.t_start")
+        t1 = _num(x["t_end"], f"{field}.t_end")
+        if t1 <= t0:
+            raise _fail(f"{field}.t_end", f"must be > t_start = {t0!r}, got {t1!r}")
+        path = _path(x["path"], f"{field}.path", t0, t1)
+        ex = _exit(x["exit"], f"{field}.exit")
+        if kind == "free":
+            return cls("free", t0, t1, path, ex)
+        normal = _vec3(x["normal"], f"{field}.normal", unit=True)
+        raw = x["constrained_directions"]
+        fd = f"{field}.constrained_directions"
+        if not isinstance(raw, list | tuple) or not 1 <= len(raw) <= 3:
+            raise _fail(fd, "expected a list of 1 to 3 unit vectors")
+        dirs = np.array([_vec3(v, f"{fd}[{i}]", unit=True) for i, v in enumerate(raw)]).reshape(-1, 3)
+        gram = dirs @ dirs.T - np.eye(len(dirs))
+        if np.abs(gram).max() > UNIT_TOL:
+            raise _fail(fd, "directions are not mutually orthogonal")
+        if float(dirs[0] @ normal) < 1.0 - 1e-9:
+            raise _fail(fd, "the first direction must be the normal")
+        k = _num(x["stiffness_estimate"], f"{field}.stiffness_estimate", 0.0)
+        ks_raw = x["direction_stiffness"]
+        fk = f"{field}.direction_stiffness"
+        if not isinstance(ks_raw, list | tuple) or len(ks_raw) != len(dirs):
+            raise _fail(fk, f"expected {len(dirs)} numbers (one per direction)")
+        ks = np.array([_num(v, f"{fk}[{i}]", 0.0) for i, v in enumerate(ks_raw)], dtype=np.float64)
+        ident = x["identified"]
+        if not isinstance(ident, bool):
+            raise _fail(f"{field}.identified", f"expected true or false, got {ident!r}")
+        fp = _obj(x["force_profile"], f"{field}.force_profile", ("t", "force"))
+        ft = _times(fp["t"], f"{field}.force_profile.t", t0, t1)
+        fv = fp["force"]
+        if not isinstance(fv, list | tuple) or len(fv) != len(ft):
+            raise _fail(f"{field}.force_profile.force", f"expected {len(ft)} numbers (one per time)")
+        force = np.array([_num(v, f"{field}.force_profile.force[{i}]", 0.0) for i, v in enumerate(fv)])
+        tang = _path(x["tangential_path"], f"{field}.tangential_path", t0, t1)
+        return cls(
+            "contact", t0, t1, path, ex, normal, dirs, k, ks, ident, ForceProfile(ft, force), tang
+        )
+
+
+@dataclass(frozen=True)
+class AnalysisParameters:
+    """The parameters the segmentation used, as resolved from the data (thresholds in N, times in s)."""
+
+    f_on: float
+    f_off: float
+    dwell: float
+    window: float
+    model: str
+    constrained_ratio: float
+    min_segment: float
+    onset_sigmas: float
+    force_bias: tuple[float, float, float]
+    force_noise: float
+    sample_rate: float
+    path_rate: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in self.__dict__.items()}
+
+    @classmethod
+    def from_dict(cls, x: Any) -> AnalysisParameters:
+        d = _obj(x, "analysis", ANALYSIS_KEYS)
+        if d["model"] not in ("K", "KB", "KBM"):
+            raise _fail("analysis.model", f'expected "K", "KB" or "KBM", got {d["model"]!r}')
+        vals = {k: _num(d[k], f"analysis.{k}", 0.0) for k in ANALYSIS_KEYS if k not in ("model", "force_bias")}
+        if vals["f_off"] >= vals["f_on"]:
+            raise _fail("analysis.f_off", f"must be < f_on = {vals['f_on']!r}, got {vals['f_off']!r}")
+        bias = tuple(_vec3(d["force_bias"], "analysis.force_bias").tolist())
+        return cls(model=d["model"], force_bias=bias, **vals)  # type: ignore[arg-type]
+
+
+@dataclass(frozen=True)
+class Source:
+    """The demonstration a program was made from: its file's SHA-256 (hex) and path, when known."""
+
+    sha256: str | None = None
+    path: str | None = None
+
+    @classmethod
+    def from_dict(cls, x: Any) -> Source:
+        d = _obj(x, "source", ("sha256", "path"))
+        for k in ("sha256", "path"):
+            if d[k] is not None and not isinstance(d[k], str):
+                raise _fail(f"source.{k}", f"expected a string or null, got {type(d[k]).__name__}")
+        return cls(d["sha256"], d["path"])
+
+
+@dataclass(frozen=True, eq=False)
+class TaskProgram:
+    """A demonstration cut into segments: what the executor replays.
+
+    Two programs compare equal when their JSON forms are equal.
+    """
+
+    segments: tuple[Segment, ...]
+    analysis: AnalysisParameters
+    source: Source
+    start_pose: Array
+
+    @property
+    def contact_segments(self) -> list[Segment]:
+        """The contact segments, in time order."""
+        return [s for s in self.segments if s.kind == "contact"]
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, TaskProgram) and self.to_dict() == other.to_dict()
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON form (plain dicts, lists, floats)."""
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "start_pose": self.start_pose.tolist(),
+            "source": {"sha256": self.source.sha256, "path": self.source.path},
+            "analysis": self.analysis.to_dict(),
+            "segments": [s.to_dict() for s in self.segments],
+        }
+
+    @classmethod
+    def from_dict(cls, x: Any) -> TaskProgram:
+        """Validate and build a program from its JSON form (raises :class:`DataError`)."""
+        if not isinstance(x, dict):
+            raise _fail("program", f"expected a JSON object, got {type(x).__name__}")
+        if x.get("format") != FORMAT:
+            raise _fail("format", f"expected {FORMAT!r}, got {x.get('format')!r}")
+        if isinstance(x.get("version"), bool) or x.get("version") != VERSION:
+            raise _fail("version", f"unsupported version {x.get('version')!r} (this segreplay reads {VERSION})")
+        d = _obj(x, "", SCHEMA_KEYS["program"])
+        segs = d["segments"]
+        if not isinstance(segs, list) or not segs:
+            raise _fail("segments", "a program needs at least one segment")
+        segments = tuple(Segment.from_dict(s, f"segments[{i}]") for i, s in enumerate(segs))
+        for i in range(1, len(segments)):
+            if segments[i].t_start < segments[i - 1].t_end:
+                raise _fail(f"segments[{i}].t_start", "overlaps the previous segment")
+        return cls(
+            segments=segments,
+            analysis=AnalysisParameters.from_dict(d["analysis"]),
+            source=Source.from_dict(d["source"]),
+            start_pose=_vec3(d["start_pose"], "start_pose"),
+        )
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the program as JSON, atomically (floats exactly, via ``repr``)."""
+        try:
+            text = _dumps(self.to_dict())
+        except ValueError as e:  # NaN or inf: not representable in a program
+            raise DataError(f"{path}: cannot save a program with non-finite numbers ({e})", "program") from None
+        with atomic_path(path) as tmp:
+            tmp.write_text(text, encoding="utf-8")
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> TaskProgram:
+        """Read and validate a program JSON file.
+
+        Raises
+        ------
+        DataError
+            Not JSON, NaN/Infinity, unknown format or version, a missing,
+            unknown or mistyped field, invalid values, no segments.
+        OSError
+            The file cannot be read.
+        """
+        src = FsPath(path)
+        text = src.read_text(encoding="utf-8")
+
+        def no_constant(name: str) -> Any:
+            raise DataError(f"{src}: non-finite number {name} (not allowed in a program)", "json")
+
+        try:
+            data = json.loads(text, parse_constant=no_constant)
+        except json.JSONDecodeError as e:
+            raise DataError(f"{src}: not valid JSON ({e.msg} at line {e.lineno})", "json") from None
+        try:
+            return cls.from_dict(data)
+        except DataError as e:
+            raise DataError(f"{src}: {e}", e.field, e.index) from None
+
+
+def _dumps(x: Any, indent: int = 0) -> str:
+    """JSON with objects indented and numeric arrays on one line."""
+    pad = "  " * (indent + 1)
+    if isinstance(x, dict):
+        if not x:
+            return "{}"
+        items = [f"{pad}{json.dumps(k)}: {_dumps(v, indent + 1)}" for k, v in x.items()]
+        return "{\n" + ",\n".join(items) + "\n" + "  " * indent + "}"
+    if isinstance(x, list) and any(isinstance(v, dict) for v in x):
+        items = [pad + _dumps(v, indent + 1) for v in x]
+        return "[\n" + ",\n".join(items) + "\n" + "  " * indent + "]"
+    return json.dumps(x, allow_nan=False)
+
+
+# ------------------------------------------------------------------ segmentation
+
+
+@dataclass(frozen=True, eq=False)
+class SegmentationAnalysis:
+    """Per-sample diagnostics of :func:`segment` (for figures such as the poster's Fig. 6).
+
+    Attributes
+    ----------
+    t : (N,) array
+        Sample times, s.
+    contact : (N,) bool array
+        Inside a contact segment (after the onset/release refinement).
+    raw_contact : (N,) bool array
+        Contact by the force hysteresis alone.
+    force_magnitude : (N,) array
+        ``|f − bias|``, N.
+    singular_values : (N, 3) array
+        Singular values of each window's stiffness, N/m, descending (NaN
+        where the window is not identifiable).
+    n_constrained : (N,) int array
+        Constrained directions per window (0 in free space or when not identifiable).
+    K : (N, 3, 3) array
+        The stiffness estimate, N/m.
+    identifiable : (N,) bool array
+    """
+
+    t: Array
+    contact: NDArray[np.bool_]
+    raw_contact: NDArray[np.bool_]
+    force_magnitude: Array
+    singular_values: Array
+    n_constrained: NDArray[np.uint8]
+    K: Array
+    identifiable: NDArray[np.bool_]
+
+
+def _sha256(path: str | os.PathLike[str]) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+@overload
+def segment(
+    demo: Any,
+    *,
+    window: float = 0.3,
+    model: Literal["K", "KB", "KBM"] = "K",
+    f_on: float | None = None,
+    f_off: float | None = None,
+    dwell: float = 0.03,
+    constrained_ratio: float = 0.2,
+    min_segment: float = 0.3,
+    onset_sigmas: float = 4.0,
+    force_bias: tuple[float, float, float] | None = None,
+    path_rate: float = 100.0,
+    derivative_window: float = 0.031,
+    derivative_order: int = 5,
+    position_noise: float | None = None,
+    source: str | os.PathLike[str] | None = None,
+    return_analysis: Literal[False] = False,
+) -> TaskProgram: ...
+
+
+@overload
+def segment(
+    demo: Any,
+    *,
+    window: float = 0.3,
+    model: Literal["K", "KB", "KBM"] = "K",
+    f_on: float | None = None,
+    f_off: float | None = None,
+    dwell: float = 0.03,
+    constrained_ratio: float = 0.2,
+    min_segment: float = 0.3,
+    onset_sigmas: float = 4.0,
+    force_bias: tuple[float, float, float] | None = None,
+    path_rate: float = 100.0,
+    derivative_window: float = 0.031,
+    derivative_order: int = 5,
+    position_noise: float | None = None,
+    source: str | os.PathLike[str] | None = None,
+    return_analysis: Literal[True],
+) -> tuple[TaskProgram, SegmentationAnalysis]: ...
+
+
+def segment(
+    demo: Any,
+    *,
+    window: float = 0.3,
+    model: Literal["K", "KB", "KBM"] = "K",
+    f_on: float | None = None,
+    f_off: float | None = None,
+    dwell: float = 0.03,
+    constrained_ratio: float = 0.2,
+    min_segment: float = 0.3,
+    onset_sigmas: float = 4.0,
+    force_bias: tuple[float, float, float] | None = None,
+    path_rate: float = 100.0,
+    derivative_window: float = 0.031,
+    derivative_order: int = 5,
+    position_noise: float | None = None,
+    source: str | os.PathLike[str] | None = None,
+    return_analysis: bool = False,
+) -> TaskProgram | tuple[TaskProgram, SegmentationAnalysis]:
+    """Cut a demonstration into free and contact segments: a :class:`TaskProgram`.
+
+    The impedance ``f = c + K p`` is estimated over sliding windows; contact
+    is found by force hysteresis (``f_on > f_off``, minimum ``dwell``) and
+    each boundary is moved to the force onset / release; inside a contact,
+    the constrained directions are the right singular vectors of ``K`` with
+    a singular value ≥ ``constrained_ratio`` × the largest, aggregated over
+    the windows wholly inside the segment (friction-leaking stroke reversals
+    left out), their sign set against the mean contact force.
+
+    Parameters
+    ----------
+    demo : Demonstration or any object with ``t``, ``p``, ``f``
+        Uniformly sampled (resample first).
+    window, model, derivative_window, derivative_order, position_noise
+        Impedance estimation (see :func:`segreplay.estimate_impedance`).
+    f_on, f_off : float, optional
+        Contact thresholds on ``|f − bias|``, N. Default ``f_on = max(10 σ_f,
+        0.1 F₉₅)`` (σ_f: free-space force noise, F₉₅: 95th percentile of the
+        force magnitude), ``f_off = f_on / 2``.
+    dwell : float
+        Minimum time in each contact state, s.
+    constrained_ratio : float
+        In (0, 1): singular-value fraction that counts as constrained.
+    min_segment : float
+        Shortest stretch of one set of constrained directions inside a contact, s.
+    onset_sigmas : float
+        Boundary refinement level in free-space force-noise σ.
+    force_bias : 3 floats, optional
+        Known sensor bias, N; default: estimated from the free samples.
+    path_rate : float
+        Rate of the stored paths and force profiles, Hz.
+    source : path, optional
+        The demonstration file: its SHA-256 and path go into ``program.source``.
+    return_analysis : bool
+        Also return the per-sample :class:`SegmentationAnalysis`.
+
+    Returns
+    -------
+    TaskProgram, or (TaskProgram, SegmentationAnalysis) with ``return_analysis``.
+
+    Raises
+    ------
+    DataError
+        Bad or non-uniform data, bad parameters.
+
+    Examples
+    --------
+    >>> import segreplay as sr
+    >>> demo = sr.datasets.synthetic_contact_task(seed=0)
+    >>> prog = sr.segment(demo)
+    >>> [s.kind for s in prog.segments]
+    ['free', 'contact', 'free']
+    >>> round(prog.contact_segments[0].normal[2], 3)
+    1.0
+    """
+    t = check_time(demo.t)
+    p = check_rows(demo.p, "p", len(t), 3)
+    f = check_rows(demo.f, "f", len(t), 3)
+    if model not in ("K", "KB", "KBM"):
+        raise DataError(f'model: expected "K", "KB" or "KBM", got {model!r}', "model")
+    bias = None if force_bias is None else tuple(float(x) for x in _vec3(list(force_bias), "force_bias"))
+    d, a = _core.segment(
+        t,
+        p,
+        f,
+        float(window),
+        model,
+        float(derivative_window),
+        int(derivative_order),
+        None if position_noise is None else float(position_noise),
+        None if f_on is None else float(f_on),
+        None if f_off is None else float(f_off),
+        float(dwell),
+        float(constrained_ratio),
+        float(min_segment),
+        float(onset_sigmas),
+        bias,
+        float(path_rate),
+    )
+    if source is not None:
+        d["source"] = {"sha256": _sha256(source), "path": os.fspath(source)}
+    program = TaskProgram.from_dict(d)
+    if not return_analysis:
+        return program
+    analysis = SegmentationAnalysis(t=t, **a)
+    return program, analysis

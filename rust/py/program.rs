@@ -1,0 +1,160 @@
+//! Bindings of `segreplay::program` (segmentation into a task program) and
+//! of `segreplay::datasets::contact_task` (the analytic wiping demonstration).
+
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use segreplay::datasets::{contact_task, ContactTaskConfig, Plane};
+use segreplay::estimation::impedance::{ImpedanceConfig, Model};
+use segreplay::program::{analyze, Analysis, SegmentConfig};
+
+use crate::conv::{check_shape, data_error, f64_array, flatten, flatten33, program_dict, to_numpy, IntoPyResult};
+
+fn analysis_dict<'py>(py: Python<'py>, a: Analysis, n: usize) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    out.set_item("contact", to_numpy(py, a.contact, &[n])?)?;
+    out.set_item("raw_contact", to_numpy(py, a.raw_contact, &[n])?)?;
+    out.set_item("force_magnitude", to_numpy(py, a.force_magnitude, &[n])?)?;
+    out.set_item("singular_values", to_numpy(py, flatten(&a.singular_values), &[n, 3])?)?;
+    out.set_item("n_constrained", to_numpy(py, a.n_constrained, &[n])?)?;
+    out.set_item("K", to_numpy(py, flatten33(&a.estimate.k), &[n, 3, 3])?)?;
+    out.set_item("identifiable", to_numpy(py, a.estimate.identifiable, &[n])?)?;
+    Ok(out)
+}
+
+/// Segmentation: `(program dict, analysis dict)`.
+#[pyfunction]
+#[pyo3(signature = (t, p, f, window, model, derivative_window, derivative_order, position_noise, f_on, f_off, dwell, constrained_ratio, min_segment, onset_sigmas, force_bias, path_rate))]
+#[allow(clippy::too_many_arguments)]
+fn segment<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    p: &Bound<'py, PyAny>,
+    f: &Bound<'py, PyAny>,
+    window: f64,
+    model: &str,
+    derivative_window: f64,
+    derivative_order: usize,
+    position_noise: Option<f64>,
+    f_on: Option<f64>,
+    f_off: Option<f64>,
+    dwell: f64,
+    constrained_ratio: f64,
+    min_segment: f64,
+    onset_sigmas: f64,
+    force_bias: Option<[f64; 3]>,
+    path_rate: f64,
+) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    let t = f64_array(py, t, "t")?;
+    check_shape(py, &t, "t", &[None], "(N,)")?;
+    let n = t.shape[0];
+    let p = f64_array(py, p, "p")?;
+    check_shape(py, &p, "p", &[Some(n), Some(3)], &format!("({n},3)"))?;
+    let f = f64_array(py, f, "f")?;
+    check_shape(py, &f, "f", &[Some(n), Some(3)], &format!("({n},3)"))?;
+    let cfg = SegmentConfig {
+        impedance: ImpedanceConfig {
+            window,
+            model: Model::parse(model).py(py)?,
+            derivative_window,
+            derivative_order,
+            position_noise,
+            ..ImpedanceConfig::default()
+        },
+        f_on,
+        f_off,
+        dwell,
+        constrained_ratio,
+        min_segment,
+        onset_sigmas,
+        force_bias,
+        path_rate,
+    };
+    let (t_s, p_s, f_s): (&[f64], &[f64], &[f64]) = (&t.data, &p.data, &f.data);
+    let (prog, analysis) = py.detach(|| analyze(t_s, p_s, f_s, &cfg)).py(py)?;
+    Ok((program_dict(py, &prog)?, analysis_dict(py, analysis, n)?))
+}
+
+/// The analytic wiping demonstration: a dict of arrays and truth.
+#[pyfunction]
+#[pyo3(signature = (points, normals, stiffness, damping, friction, rate, seed, force_noise, position_noise, force_bias, force_range, strokes, stroke_length, stroke_time, lateral_amplitude, stick_velocity, approach_height, contacts))]
+#[allow(clippy::too_many_arguments)]
+fn synthetic_contact_task<'py>(
+    py: Python<'py>,
+    points: &Bound<'py, PyAny>,
+    normals: &Bound<'py, PyAny>,
+    stiffness: Vec<f64>,
+    damping: Vec<f64>,
+    friction: Vec<f64>,
+    rate: f64,
+    seed: u64,
+    force_noise: f64,
+    position_noise: f64,
+    force_bias: [f64; 3],
+    force_range: [f64; 2],
+    strokes: usize,
+    stroke_length: f64,
+    stroke_time: f64,
+    lateral_amplitude: Option<f64>,
+    stick_velocity: f64,
+    approach_height: f64,
+    contacts: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let pts = f64_array(py, points, "points")?;
+    check_shape(py, &pts, "points", &[None, Some(3)], "(S,3)")?;
+    let ns = pts.shape[0];
+    let nrm = f64_array(py, normals, "normals")?;
+    check_shape(py, &nrm, "normals", &[Some(ns), Some(3)], &format!("({ns},3)"))?;
+    if !(1..=2).contains(&ns) || stiffness.len() != ns || damping.len() != ns || friction.len() != ns {
+        return Err(data_error(
+            py,
+            format!("surfaces: expected 1 or 2 surfaces with one stiffness, damping and friction each, got {ns}"),
+            "surfaces",
+            None,
+        ));
+    }
+    let surfaces = (0..ns)
+        .map(|i| Plane {
+            point: [pts.data[3 * i], pts.data[3 * i + 1], pts.data[3 * i + 2]],
+            normal: [nrm.data[3 * i], nrm.data[3 * i + 1], nrm.data[3 * i + 2]],
+            stiffness: stiffness[i],
+            damping: damping[i],
+            friction: friction[i],
+        })
+        .collect();
+    let cfg = ContactTaskConfig {
+        surfaces,
+        rate,
+        seed,
+        force_noise,
+        position_noise,
+        force_bias,
+        force_range,
+        strokes,
+        stroke_length,
+        stroke_time,
+        lateral_amplitude,
+        stick_velocity,
+        approach_height,
+        contacts,
+    };
+    let demo = py.detach(|| contact_task(&cfg));
+    let n = demo.t.len();
+    let out = PyDict::new(py);
+    out.set_item("t", to_numpy(py, demo.t, &[n])?)?;
+    out.set_item("p", to_numpy(py, flatten(&demo.p), &[n, 3])?)?;
+    out.set_item("f", to_numpy(py, flatten(&demo.f), &[n, 3])?)?;
+    out.set_item("p_true", to_numpy(py, flatten(&demo.p_true), &[n, 3])?)?;
+    out.set_item("f_true", to_numpy(py, flatten(&demo.f_true), &[n, 3])?)?;
+    out.set_item("penetration", to_numpy(py, demo.penetration, &[n])?)?;
+    let iv = PyList::empty(py);
+    for [a, b] in demo.contact_intervals {
+        iv.append(vec![a, b])?;
+    }
+    out.set_item("contact_intervals", iv)?;
+    Ok(out)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(segment, m)?)?;
+    m.add_function(wrap_pyfunction!(synthetic_contact_task, m)?)
+}

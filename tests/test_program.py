@@ -1,0 +1,242 @@
+"""sr.segment and TaskProgram: accuracy on the analytic wiping demonstrations,
+the per-sample analysis, and the JSON form (exact round trip, schema checks)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+import segreplay as sr
+from segreplay.datasets import synthetic_contact_task
+from segreplay.program import SCHEMA_KEYS, TaskProgram
+
+
+def _angle_deg(a: Any, b: Any) -> float:
+    return float(np.degrees(np.arccos(np.clip(np.dot(a, b), -1.0, 1.0))))
+
+
+def _contact_groups(prog: TaskProgram) -> list[tuple[float, float]]:
+    groups: list[tuple[float, float]] = []
+    prev = False
+    for s in prog.segments:
+        if s.kind == "contact" and prev:
+            groups[-1] = (groups[-1][0], s.t_end)
+        elif s.kind == "contact":
+            groups.append((s.t_start, s.t_end))
+        prev = s.kind == "contact"
+    return groups
+
+
+@pytest.fixture(scope="module")
+def table() -> tuple[sr.Demonstration, TaskProgram]:
+    demo = synthetic_contact_task(seed=0, strokes=2)
+    return demo, sr.segment(demo)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "n_dirs"),
+    [
+        ({"scenario": "table"}, 1),
+        ({"scenario": "tilted", "tilt_deg": 10.0}, 1),
+        ({"scenario": "wall"}, 1),
+        ({"scenario": "edge"}, 2),
+        ({"scenario": "table", "rate": 100.0}, 1),
+        ({"scenario": "table", "force_bias": (0.4, -0.3, 0.5)}, 1),
+        ({"scenario": "table", "contacts": 2}, 1),
+    ],
+)
+def test_targets_on_synthetic_demonstrations(kwargs: dict[str, Any], n_dirs: int) -> None:
+    demo = synthetic_contact_task(seed=3, **kwargs)
+    prog = sr.segment(demo)
+    truth = demo.truth
+    groups = _contact_groups(prog)
+    assert len(groups) == len(truth["contact_intervals"]) == len(prog.contact_segments)
+    for (a, b), (ta, tb) in zip(groups, truth["contact_intervals"], strict=True):
+        assert abs(a - ta) <= 0.020 and abs(b - tb) <= 0.020
+    for seg in prog.contact_segments:
+        assert seg.constrained_directions is not None and seg.direction_stiffness is not None
+        assert len(seg.constrained_directions) == n_dirs
+        for surf, d, k in zip(truth["surfaces"], seg.constrained_directions, seg.direction_stiffness, strict=False):
+            assert _angle_deg(d, surf["normal"]) <= 2.0
+            assert abs(k / surf["stiffness"] - 1.0) <= 0.25
+        assert seg.normal is not None
+        assert _angle_deg(seg.normal, truth["surface_normal"]) <= 2.0
+
+
+def test_normal_points_out_of_the_surface_against_the_force(table: tuple[sr.Demonstration, TaskProgram]) -> None:
+    demo, prog = table
+    seg = prog.contact_segments[0]
+    assert seg.normal is not None and seg.force_profile is not None
+    inside = (demo.t >= seg.t_start) & (demo.t <= seg.t_end)
+    assert float(demo.f[inside].mean(axis=0) @ seg.normal) < 0
+    assert seg.normal[2] > 0.999
+    assert (seg.force_profile.force >= 0).all()
+    assert 4.0 < float(np.median(seg.force_profile.force)) < 16.0
+    assert seg.identified is True
+
+
+def test_analysis_per_sample(table: tuple[sr.Demonstration, TaskProgram]) -> None:
+    demo, _ = table
+    prog, an = sr.segment(demo, return_analysis=True)
+    n = len(demo)
+    assert an.contact.shape == an.raw_contact.shape == (n,)
+    assert an.singular_values.shape == (n, 3) and an.K.shape == (n, 3, 3)
+    assert an.n_constrained.shape == (n,)
+    seg = prog.contact_segments[0]
+    mid = (demo.t > seg.t_start + 0.5) & (demo.t < seg.t_end - 0.5)
+    assert an.contact[mid].all()
+    ok = mid & an.identifiable
+    assert np.mean(an.n_constrained[ok] == 1) > 0.9
+    assert (an.n_constrained[demo.t < 0.4] == 0).all()
+    # The hysteresis mask lies inside the refined one (refinement only widens).
+    assert not (an.raw_contact & ~an.contact).any()
+
+
+def test_save_load_round_trips_exactly(tmp_path: Path, table: tuple[sr.Demonstration, TaskProgram]) -> None:
+    _, prog = table
+    path = tmp_path / "program.json"
+    prog.save(path)
+    back = TaskProgram.load(path)
+    assert back == prog
+    assert back.to_dict() == prog.to_dict()
+    path2 = tmp_path / "again.json"
+    back.save(path2)
+    assert path.read_bytes() == path2.read_bytes()
+    data = json.loads(path.read_text())
+    assert data["format"] == "segreplay.program" and data["version"] == 1
+    assert tuple(data) == SCHEMA_KEYS["program"]
+    assert tuple(data["analysis"]) == SCHEMA_KEYS["analysis"]
+    kinds = [s["kind"] for s in data["segments"]]
+    assert kinds == ["free", "contact", "free"]
+    assert tuple(data["segments"][1]) == SCHEMA_KEYS["segment (contact)"]
+    assert tuple(data["segments"][0]) == SCHEMA_KEYS["segment (free)"]
+
+
+def test_source_hash(tmp_path: Path) -> None:
+    demo = synthetic_contact_task(seed=1, strokes=2, rate=200.0)
+    csv = tmp_path / "demo.npz"
+    demo.save(csv)
+    prog = sr.segment(sr.Demonstration.load(csv), source=csv)
+    import hashlib
+
+    assert prog.source.sha256 == hashlib.sha256(csv.read_bytes()).hexdigest()
+    assert prog.source.path == str(csv)
+
+
+def _edit(d: dict[str, Any], path: str, value: Any) -> None:
+    keys = path.split(".")
+    for k in keys[:-1]:
+        d = d[int(k)] if isinstance(d, list) else d[k]
+    if value is _DELETE:
+        del d[keys[-1]]
+    elif isinstance(d, list):
+        d[int(keys[-1])] = value
+    else:
+        d[keys[-1]] = value
+
+
+_DELETE = object()
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "field"),
+    [
+        ("format", "other.program", "format"),
+        ("version", 2, "version"),
+        ("version", True, "version"),
+        ("segments", [], "segments"),
+        ("segments.1.normal", [0.0, 0.0, 2.0], "segments[1].normal"),
+        ("segments.1.normal", [0.0, 1.0], "segments[1].normal"),
+        ("segments.1.normal", "up", "segments[1].normal"),
+        ("segments.1.stiffness_estimate", _DELETE, "segments[1].stiffness_estimate"),
+        ("segments.1.stiffness_estimate", "stiff", "segments[1].stiffness_estimate"),
+        ("segments.1.stiffness_estimate", -3.0, "segments[1].stiffness_estimate"),
+        ("segments.1.kind", "sliding", "segments[1].kind"),
+        ("segments.1.t_end", 0.0, "segments[1].t_end"),
+        ("segments.0.extra", 1, "segments[0].extra"),
+        ("segments.0.exit.type", "never", "segments[0].exit.type"),
+        ("segments.0.path.t.2", 0.0, "segments[0].path.t"),
+        ("segments.1.identified", 1, "segments[1].identified"),
+        ("analysis.f_off", 1e9, "analysis.f_off"),
+        ("analysis", _DELETE, "analysis"),
+        ("start_pose", [0.0, 0.0], "start_pose"),
+    ],
+)
+def test_load_refuses_invalid_programs(
+    tmp_path: Path, table: tuple[sr.Demonstration, TaskProgram], path: str, value: Any, field: str
+) -> None:
+    _, prog = table
+    d = prog.to_dict()
+    _edit(d, path, value)
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(d))
+    with pytest.raises(sr.DataError) as e:
+        TaskProgram.load(bad)
+    assert e.value.field.startswith(field.split("[")[0])
+    assert field in str(e.value)
+    assert "\n" not in str(e.value)
+
+
+@pytest.mark.parametrize("text", ["{", "[1, 2]", '{"format": "segreplay.program", "version": 1, "x": NaN}'])
+def test_load_refuses_non_json_and_nan(tmp_path: Path, text: str) -> None:
+    bad = tmp_path / "bad.json"
+    bad.write_text(text)
+    with pytest.raises(sr.DataError):
+        TaskProgram.load(bad)
+
+
+def test_nan_in_json_is_named(tmp_path: Path, table: tuple[sr.Demonstration, TaskProgram]) -> None:
+    _, prog = table
+    text = json.dumps(prog.to_dict()).replace('"stiffness_estimate": ', '"stiffness_estimate": NaN, "x": ', 1)
+    bad = tmp_path / "nan.json"
+    bad.write_text(text)
+    with pytest.raises(sr.DataError, match="NaN"):
+        TaskProgram.load(bad)
+
+
+def test_failed_save_leaves_no_file(tmp_path: Path, table: tuple[sr.Demonstration, TaskProgram]) -> None:
+    _, prog = table
+    seg = prog.contact_segments[0]
+    broken = TaskProgram(
+        segments=(*prog.segments[:1], type(seg)(**{**seg.__dict__, "stiffness_estimate": float("nan")})),
+        analysis=prog.analysis,
+        source=prog.source,
+        start_pose=prog.start_pose,
+    )
+    target = tmp_path / "p.json"
+    with pytest.raises(sr.DataError):
+        broken.save(target)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_segment_refuses_bad_input() -> None:
+    demo = synthetic_contact_task(seed=0, strokes=2, rate=200.0)
+    with pytest.raises(sr.DataError, match="f_off"):
+        sr.segment(demo, f_on=1.0, f_off=2.0)
+    with pytest.raises(sr.DataError, match="constrained_ratio"):
+        sr.segment(demo, constrained_ratio=0.0)
+    with pytest.raises(sr.DataError, match="model"):
+        sr.segment(demo, model="X")  # type: ignore[call-overload]
+    t = demo.t.copy()
+    t[50] += 0.3 * (t[1] - t[0])
+    with pytest.raises(sr.DataError) as e:
+        sr.segment(sr.Demonstration(t=t, p=demo.p, f=demo.f))
+    assert e.value.field == "t"
+
+
+def test_synthetic_truth_is_consistent() -> None:
+    demo = synthetic_contact_task(seed=2, scenario="tilted", tilt_deg=10.0, force_noise=0.0, position_noise=0.0)
+    n = np.asarray(demo.truth["surface_normal"])
+    assert _angle_deg(n, [0.0, 0.0, 1.0]) == pytest.approx(10.0)
+    (a, b), = demo.truth["contact_intervals"]
+    inside = (demo.t >= a) & (demo.t <= b)
+    pen = (np.asarray(demo.truth["surface_point"]) - demo.p) @ n
+    assert (pen[inside] > 0).all() and (pen[~inside] <= 0).all()
+    fn = -(demo.f @ n)
+    assert fn[inside].max() < 16.0 and np.median(fn[inside]) > 5.0
+    again = synthetic_contact_task(seed=2, scenario="tilted", tilt_deg=10.0, force_noise=0.0, position_noise=0.0)
+    assert np.array_equal(again.p, demo.p) and np.array_equal(again.f, demo.f)
