@@ -60,14 +60,18 @@ def test_targets_on_synthetic_demonstrations(kwargs: dict[str, Any], n_dirs: int
     for seg in prog.contact_segments:
         assert seg.constrained_directions is not None and seg.direction_stiffness is not None
         assert len(seg.constrained_directions) == n_dirs
-        for surf, d, k in zip(truth["surfaces"], seg.constrained_directions, seg.direction_stiffness, strict=False):
+        for surf, d, k in zip(
+            truth["surfaces"], seg.constrained_directions, seg.direction_stiffness, strict=False
+        ):
             assert _angle_deg(d, surf["normal"]) <= 2.0
             assert abs(k / surf["stiffness"] - 1.0) <= 0.25
         assert seg.normal is not None
         assert _angle_deg(seg.normal, truth["surface_normal"]) <= 2.0
 
 
-def test_normal_points_out_of_the_surface_against_the_force(table: tuple[sr.Demonstration, TaskProgram]) -> None:
+def test_normal_points_out_of_the_surface_against_the_force(
+    table: tuple[sr.Demonstration, TaskProgram],
+) -> None:
     demo, prog = table
     seg = prog.contact_segments[0]
     assert seg.normal is not None and seg.force_profile is not None
@@ -229,14 +233,18 @@ def test_segment_refuses_bad_input() -> None:
 
 
 def test_synthetic_truth_is_consistent() -> None:
-    demo = synthetic_contact_task(seed=2, scenario="tilted", tilt_deg=10.0, force_noise=0.0, position_noise=0.0)
+    demo = synthetic_contact_task(
+        seed=2, scenario="tilted", tilt_deg=10.0, force_noise=0.0, position_noise=0.0
+    )
     n = np.asarray(demo.truth["surface_normal"])
     assert _angle_deg(n, [0.0, 0.0, 1.0]) == pytest.approx(10.0)
-    (a, b), = demo.truth["contact_intervals"]
+    ((a, b),) = demo.truth["contact_intervals"]
     inside = (demo.t >= a) & (demo.t <= b)
     pen = (np.asarray(demo.truth["surface_point"]) - demo.p) @ n
     assert (pen[inside] > 0).all() and (pen[~inside] <= 0).all()
     fn = -(demo.f @ n)
     assert fn[inside].max() < 16.0 and np.median(fn[inside]) > 5.0
-    again = synthetic_contact_task(seed=2, scenario="tilted", tilt_deg=10.0, force_noise=0.0, position_noise=0.0)
+    again = synthetic_contact_task(
+        seed=2, scenario="tilted", tilt_deg=10.0, force_noise=0.0, position_noise=0.0
+    )
     assert np.array_equal(again.p, demo.p) and np.array_equal(again.f, demo.f)

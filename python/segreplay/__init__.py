@@ -35,6 +35,7 @@ __all__ = [
     "TaskProgram",
     "WlsDiagnostics",
     "__version__",
+    "datasets",
     "estimate_impedance",
     "rolling_wls",
     "rolling_wls_diagnostics",

@@ -451,7 +451,9 @@ def synthetic_contact_task(
         normals = np.array([s["normal"] for s in surf], dtype=np.float64).reshape(-1, 3)
         params = {k: [float(s[k]) for s in surf] for k in ("stiffness", "damping", "friction")}
     except (KeyError, TypeError, ValueError) as e:
-        raise DataError(f"surfaces: each plane needs point, normal, stiffness, damping, friction ({e})", "surfaces") from None
+        raise DataError(
+            f"surfaces: each plane needs point, normal, stiffness, damping, friction ({e})", "surfaces"
+        ) from None
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     bias = _vector(force_bias, "force_bias")
     d = _core.synthetic_contact_task(
@@ -481,7 +483,11 @@ def synthetic_contact_task(
         "surface_point": points[0].tolist(),
         "stiffness": params["stiffness"][0],
         "surfaces": [
-            {"point": points[i].tolist(), "normal": normals[i].tolist(), **{k: v[i] for k, v in params.items()}}
+            {
+                "point": points[i].tolist(),
+                "normal": normals[i].tolist(),
+                **{k: v[i] for k, v in params.items()},
+            }
             for i in range(len(surf))
         ],
         "force_bias": bias.tolist(),

@@ -134,6 +134,10 @@ def _vec3(x: Any, field: str, unit: bool = False) -> Array:
     return v
 
 
+def _triple(v: Array) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
 def _times(x: Any, field: str, t_start: float, t_end: float) -> Array:
     if not isinstance(x, list | tuple | np.ndarray) or len(x) == 0:
         raise _fail(field, "expected a non-empty list of times")
@@ -171,7 +175,7 @@ def _exit(x: Any, field: str) -> Exit:
         return Exit(
             kind,
             threshold=_num(x["threshold"], f"{field}.threshold", 0.0),
-            direction=tuple(_vec3(x["direction"], f"{field}.direction", unit=True).tolist()),  # type: ignore[arg-type]
+            direction=_triple(_vec3(x["direction"], f"{field}.direction", unit=True)),
         )
     if kind == "force_below":
         return Exit(
@@ -339,9 +343,7 @@ class Segment:
             raise _fail(f"{field}.force_profile.force", f"expected {len(ft)} numbers (one per time)")
         force = np.array([_num(v, f"{field}.force_profile.force[{i}]", 0.0) for i, v in enumerate(fv)])
         tang = _path(x["tangential_path"], f"{field}.tangential_path", t0, t1)
-        return cls(
-            "contact", t0, t1, path, ex, normal, dirs, k, ks, ident, ForceProfile(ft, force), tang
-        )
+        return cls("contact", t0, t1, path, ex, normal, dirs, k, ks, ident, ForceProfile(ft, force), tang)
 
 
 @dataclass(frozen=True)
@@ -369,11 +371,13 @@ class AnalysisParameters:
         d = _obj(x, "analysis", ANALYSIS_KEYS)
         if d["model"] not in ("K", "KB", "KBM"):
             raise _fail("analysis.model", f'expected "K", "KB" or "KBM", got {d["model"]!r}')
-        vals = {k: _num(d[k], f"analysis.{k}", 0.0) for k in ANALYSIS_KEYS if k not in ("model", "force_bias")}
+        vals = {
+            k: _num(d[k], f"analysis.{k}", 0.0) for k in ANALYSIS_KEYS if k not in ("model", "force_bias")
+        }
         if vals["f_off"] >= vals["f_on"]:
             raise _fail("analysis.f_off", f"must be < f_on = {vals['f_on']!r}, got {vals['f_off']!r}")
-        bias = tuple(_vec3(d["force_bias"], "analysis.force_bias").tolist())
-        return cls(model=d["model"], force_bias=bias, **vals)  # type: ignore[arg-type]
+        bias = _triple(_vec3(d["force_bias"], "analysis.force_bias"))
+        return cls(model=d["model"], force_bias=bias, **vals)
 
 
 @dataclass(frozen=True)
@@ -433,7 +437,9 @@ class TaskProgram:
         if x.get("format") != FORMAT:
             raise _fail("format", f"expected {FORMAT!r}, got {x.get('format')!r}")
         if isinstance(x.get("version"), bool) or x.get("version") != VERSION:
-            raise _fail("version", f"unsupported version {x.get('version')!r} (this segreplay reads {VERSION})")
+            raise _fail(
+                "version", f"unsupported version {x.get('version')!r} (this segreplay reads {VERSION})"
+            )
         d = _obj(x, "", SCHEMA_KEYS["program"])
         segs = d["segments"]
         if not isinstance(segs, list) or not segs:
@@ -454,7 +460,9 @@ class TaskProgram:
         try:
             text = _dumps(self.to_dict())
         except ValueError as e:  # NaN or inf: not representable in a program
-            raise DataError(f"{path}: cannot save a program with non-finite numbers ({e})", "program") from None
+            raise DataError(
+                f"{path}: cannot save a program with non-finite numbers ({e})", "program"
+            ) from None
         with atomic_path(path) as tmp:
             tmp.write_text(text, encoding="utf-8")
 
@@ -669,7 +677,7 @@ def segment(
     f = check_rows(demo.f, "f", len(t), 3)
     if model not in ("K", "KB", "KBM"):
         raise DataError(f'model: expected "K", "KB" or "KBM", got {model!r}', "model")
-    bias = None if force_bias is None else tuple(float(x) for x in _vec3(list(force_bias), "force_bias"))
+    bias = None if force_bias is None else _triple(_vec3(list(force_bias), "force_bias"))
     d, a = _core.segment(
         t,
         p,

@@ -139,27 +139,19 @@ pub fn aggregate(svds: &[Option<WindowSvd>], k: &[[[f64; 3]; 3]], idx: &[usize],
     let mut purity: Vec<f64> = cand.iter().map(|x| x.1).collect();
     let cut = quantile(&mut purity, 0.5);
     cand.retain(|x| x.1 <= cut);
-    let mut s_mean = [[0.0; 3]; 3];
-    for &(i, _) in &cand {
-        let Some(w) = svds[i] else { continue };
-        for j in 0..c {
-            for a in 0..3 {
-                for b in 0..3 {
-                    s_mean[a][b] += w.s[j] * w.vt[j][a] * w.vt[j][b] / cand.len() as f64;
-                }
-            }
-        }
-    }
+    let m = cand.len() as f64;
+    let s_mean: [[f64; 3]; 3] = std::array::from_fn(|a| {
+        std::array::from_fn(|b| {
+            cand.iter()
+                .filter_map(|&(i, _)| svds[i])
+                .map(|w| (0..c).map(|j| w.s[j] * w.vt[j][a] * w.vt[j][b]).sum::<f64>() / m)
+                .sum()
+        })
+    });
     // The constrained subspace E, first guess: the top c eigenvectors of the mean.
     let mut e: Vec<[f64; 3]> = svd3(&s_mean).vt[..c].to_vec();
-    let mut k_mean = [[0.0; 3]; 3];
-    for &(i, _) in &cand {
-        for a in 0..3 {
-            for b in 0..3 {
-                k_mean[a][b] += k[i][a][b] / cand.len() as f64;
-            }
-        }
-    }
+    let k_mean: [[f64; 3]; 3] =
+        std::array::from_fn(|a| std::array::from_fn(|b| cand.iter().map(|&(i, _)| k[i][a][b] / m).sum()));
     // Refinement on the constrained force components: the rows Eᵀ K. Friction
     // and its leakage act along the surface (orthogonal to E), so the row
     // space of E Eᵀ K is the constraint's however large they are; an error ε
