@@ -8,6 +8,7 @@
 mod conv;
 mod estimation;
 mod linalg;
+mod program;
 mod replay;
 
 use pyo3::prelude::*;
@@ -18,6 +19,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     linalg::register(m)?;
     estimation::register(m)?;
+    program::register(m)?;
     replay::register(m)?;
     Ok(())
 }
