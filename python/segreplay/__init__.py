@@ -23,6 +23,7 @@ from .estimation import (
 )
 from .linalg import svd3
 from .program import SegmentationAnalysis, TaskProgram, segment
+from .replay import ReplayTrace, evaluate, replay
 
 __version__: str = _core.__version__
 
@@ -30,6 +31,7 @@ __all__ = [
     "DataError",
     "Demonstration",
     "ImpedanceEstimate",
+    "ReplayTrace",
     "SegmentationAnalysis",
     "SegreplayError",
     "TaskProgram",
@@ -37,6 +39,8 @@ __all__ = [
     "__version__",
     "datasets",
     "estimate_impedance",
+    "evaluate",
+    "replay",
     "rolling_wls",
     "rolling_wls_diagnostics",
     "segment",

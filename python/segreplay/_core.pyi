@@ -64,3 +64,16 @@ def synthetic_contact_task(
     approach_height: float,
     contacts: int,
 ) -> dict[str, Any]: ...
+def replay_program(
+    program: dict[str, Any],
+    arm: str,
+    env: dict[str, Any],
+    rigid: bool,
+    feedback_ratio: float,
+    force_noise: float,
+    angle_noise: float,
+    torque_noise: float,
+    seed: int,
+    playback_stiffness: float | None,
+    config: dict[str, float | None],
+) -> dict[str, Any]: ...

@@ -30,7 +30,14 @@ fn config_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<ReplayCon
     let mut c = ReplayConfig::default();
     for (k, v) in d.iter() {
         let key: String = k.extract()?;
-        let bad = |_| data_error(py, format!("config.{key}: expected a number"), &format!("config.{key}"), None);
+        let bad = |_| {
+            data_error(
+                py,
+                format!("config.{key}: expected a number"),
+                &format!("config.{key}"),
+                None,
+            )
+        };
         let x = || -> PyResult<f64> { v.extract::<f64>().map_err(bad) };
         let opt = || -> PyResult<Option<f64>> {
             if v.is_none() {
@@ -56,7 +63,12 @@ fn config_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<ReplayCon
             "f_off" => c.f_off = opt()?,
             "dwell" => c.dwell = opt()?,
             other => {
-                return Err(data_error(py, format!("config: unknown setting {other:?}"), "config", None));
+                return Err(data_error(
+                    py,
+                    format!("config: unknown setting {other:?}"),
+                    "config",
+                    None,
+                ));
             }
         }
     }
@@ -146,7 +158,11 @@ fn replay_program<'py>(
     out.set_item("penetration", to_numpy(py, trace.penetration, &[len])?)?;
     out.set_item("mode", to_numpy(py, trace.mode, &[len])?)?;
     let completed = matches!(trace.end, RunEnd::Finished(why) if why == segreplay::replay::COMPLETE || why == segreplay::replay::PLAYBACK_COMPLETE);
-    out.set_item("end", trace.end.to_string())?;
+    let end = match trace.end {
+        RunEnd::Finished(why) => why.to_string(),
+        other => other.to_string(),
+    };
+    out.set_item("end", end)?;
     out.set_item("completed", completed)?;
     Ok(out)
 }

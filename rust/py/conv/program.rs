@@ -14,7 +14,14 @@ use segreplay::sim::{Environment, Surface};
 use super::data_error;
 
 fn item<'py>(py: Python<'py>, d: &Bound<'py, PyAny>, key: &str, field: &str) -> PyResult<Bound<'py, PyAny>> {
-    let missing = || data_error(py, format!("{field}: missing key {key:?}"), &format!("{field}.{key}"), None);
+    let missing = || {
+        data_error(
+            py,
+            format!("{field}: missing key {key:?}"),
+            &format!("{field}.{key}"),
+            None,
+        )
+    };
     let dict = d
         .cast::<PyDict>()
         .map_err(|_| data_error(py, format!("{field}: expected an object"), field, None))?;
@@ -25,7 +32,12 @@ fn get<'py, T: FromPyObjectOwned<'py>>(py: Python<'py>, d: &Bound<'py, PyAny>, k
     let v = item(py, d, key, field)?;
     v.extract::<T>().map_err(|_| {
         let got = v.get_type().name().map(|n| n.to_string()).unwrap_or_default();
-        data_error(py, format!("{field}.{key}: wrong type ({got})"), &format!("{field}.{key}"), None)
+        data_error(
+            py,
+            format!("{field}.{key}: wrong type ({got})"),
+            &format!("{field}.{key}"),
+            None,
+        )
     })
 }
 
@@ -83,7 +95,11 @@ fn segment(py: Python<'_>, d: &Bound<'_, PyAny>, field: &str) -> PyResult<Segmen
                     t: get(py, &fp, "t", &fp_field)?,
                     force: get(py, &fp, "force", &fp_field)?,
                 },
-                tangential_path: path(py, &item(py, d, "tangential_path", field)?, &format!("{field}.tangential_path"))?,
+                tangential_path: path(
+                    py,
+                    &item(py, d, "tangential_path", field)?,
+                    &format!("{field}.tangential_path"),
+                )?,
             })
         }
     };

@@ -1,0 +1,360 @@
+"""Replaying a task program on the simulated arm, and scoring the replay.
+
+:func:`replay` runs the program's segmented replay (or the plain-playback
+baseline) in Rust with the GIL released and returns a :class:`ReplayTrace`;
+:func:`evaluate` scores a trace against the program it replayed, on the true
+contact force along the replay environment's surface normal.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import zipfile
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _core
+from .errors import DataError
+from .fileio import atomic_path
+from .program import TaskProgram
+
+__all__ = ["MODES", "ReplayTrace", "default_environment", "evaluate", "replay"]
+
+Array = NDArray[np.float64]
+
+#: Names of the executor's phases, indexed by the trace's ``mode`` codes.
+MODES: tuple[str, ...] = ("free", "approach", "contact", "lift", "retract")
+
+#: Trace keys saved in ``trace.npz``.
+_ARRAYS = ("t", "p", "f", "q", "tau", "f_true", "penetration", "segment", "mode", "p_set", "f_set")
+
+
+def default_environment() -> dict[str, Any]:
+    """The default table in DESIGN.md's environment JSON form: the plane z = 0,
+    2e4 N/m, 50 N·s/m, μ = 0.3."""
+    return {
+        "surfaces": [
+            {
+                "shape": "plane",
+                "point": [0.0, 0.0, 0.0],
+                "normal": [0.0, 0.0, 1.0],
+                "stiffness": 2e4,
+                "damping": 50.0,
+                "friction": 0.3,
+            }
+        ]
+    }
+
+
+def _env_dict(env: Any) -> dict[str, Any]:
+    """``env`` (None, a dict, a JSON file path, or an object with ``to_dict()``)
+    as the environment dict."""
+    if env is None:
+        return default_environment()
+    if isinstance(env, (str, os.PathLike)):
+        try:
+            text = Path(env).read_text(encoding="utf-8")
+        except OSError as e:
+            raise DataError(f"env: cannot read {os.fspath(env)!r}: {e.strerror}", "env") from None
+        try:
+            env = json.loads(text)
+        except json.JSONDecodeError as e:
+            raise DataError(
+                f"env: {os.fspath(env)!r} is not valid JSON ({e.msg}, line {e.lineno})", "env"
+            ) from None
+    elif hasattr(env, "to_dict"):
+        env = env.to_dict()
+    if not isinstance(env, Mapping) or not isinstance(env.get("surfaces"), list) or not env["surfaces"]:
+        raise DataError(
+            'env: expected {"surfaces": [{"shape": "plane", ...}, ...]} with at least one surface', "env"
+        )
+    return dict(env)
+
+
+@dataclass(frozen=True, eq=False)
+class ReplayTrace:
+    """One replay on the simulated arm, at 1 kHz.
+
+    Attributes
+    ----------
+    t : (N,) array
+        Time, s, from the start of the replay.
+    p, f : (N, 3) arrays
+        Tool tip (from the measured joint angles), m, and the measured force on
+        the environment, N.
+    q, tau : (N, n) arrays
+        Measured joint angles (rad) and joint torques (N·m).
+    f_true : (N, 3) array
+        The true contact force on the environment (simulation ground truth), N.
+    penetration : (N,) array
+        The true largest penetration into any surface, m (≤ 0: no contact).
+    segment, mode : (N,) int arrays
+        The program segment being executed and the executor's phase
+        (an index into :data:`MODES`).
+    p_set, f_set : (N, 3) arrays
+        The set-point position and feed-forward force.
+    end : str
+        Why the run ended; ``completed`` says whether it was the program's end.
+    """
+
+    t: Array
+    p: Array
+    f: Array
+    q: Array
+    tau: Array
+    f_true: Array
+    penetration: Array
+    segment: NDArray[np.int64]
+    mode: NDArray[np.int64]
+    p_set: Array
+    f_set: Array
+    end: str
+    completed: bool
+    arm: str = "planar2"
+    env: dict[str, Any] = field(default_factory=default_environment)
+    baseline: str | None = None
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the trace as ``.npz`` (atomically); metadata as JSON inside."""
+        meta = {
+            "end": self.end,
+            "completed": self.completed,
+            "arm": self.arm,
+            "env": self.env,
+            "baseline": self.baseline,
+            "modes": list(MODES),
+        }
+        arrays = {k: getattr(self, k) for k in _ARRAYS}
+        with atomic_path(path) as tmp:
+            with open(tmp, "wb") as fh:
+                np.savez(fh, meta=np.array(json.dumps(meta)), **arrays)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> ReplayTrace:
+        """Read a trace written by :meth:`save`."""
+        try:
+            with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as z:
+                missing = [k for k in (*_ARRAYS, "meta") if k not in z.files]
+                if missing:
+                    raise DataError(
+                        f"{os.fspath(path)}: not a segreplay trace (missing {missing[0]!r})", missing[0]
+                    )
+                data = {k: z[k] for k in _ARRAYS}
+                meta = json.loads(str(z["meta"]))
+        except (OSError, ValueError, zipfile.BadZipFile, EOFError) as e:
+            if isinstance(e, DataError):
+                raise
+            raise DataError(f"{os.fspath(path)}: cannot read trace ({e})", "trace") from None
+        return cls(
+            **data,
+            end=str(meta["end"]),
+            completed=bool(meta["completed"]),
+            arm=str(meta["arm"]),
+            env=dict(meta["env"]),
+            baseline=meta.get("baseline"),
+        )
+
+    def as_dict(self) -> dict[str, Array]:
+        """The arrays ``t, p, f`` (and the rest) as a mapping, for plotting."""
+        return {k: getattr(self, k) for k in _ARRAYS}
+
+
+def replay(
+    program: TaskProgram,
+    env: Any = None,
+    arm: Literal["planar2", "spatial3"] = "planar2",
+    *,
+    baseline: Literal["playback"] | None = None,
+    playback_stiffness: float = 2000.0,
+    rigid: bool = False,
+    feedback_ratio: float = 5.0,
+    force_noise: float = 0.05,
+    angle_noise: float = 3e-6,
+    torque_noise: float = 0.0,
+    seed: int = 0,
+    **config: float | None,
+) -> ReplayTrace:
+    """Run ``program`` on the simulated arm in ``env``.
+
+    Parameters
+    ----------
+    program : TaskProgram
+        The program (from :func:`segreplay.segment` or :meth:`TaskProgram.load`).
+    env : dict, path or None
+        The replay environment in DESIGN.md's JSON form (a dict, a JSON file, or
+        an object with ``to_dict()``); ``None`` is the default table at z = 0.
+    arm : {"planar2", "spatial3"}
+        The simulated arm; it starts with its tip at the program's start pose.
+    baseline : {"playback"} or None
+        ``"playback"`` plays the recorded path back under stiff position control
+        (``playback_stiffness``, N/m) instead of the segmented replay.
+    rigid : bool
+        Rigid joints instead of flexible-joint motors.
+    feedback_ratio : float
+        Negative joint-torque feedback ``B / B₀`` (1 switches it off).
+    force_noise, angle_noise, torque_noise : float
+        Sensor noise σ (N, rad, N·m); ``seed`` seeds it.
+    **config
+        Executor settings (``free_stiffness``, ``tangential_stiffness``,
+        ``constrained_stiffness``, ``constrained_damping``,
+        ``contact_damping_ratio``, ``force_integral_gain``,
+        ``approach_speed_min``/``max``, ``search_distance``, ``lift_speed``,
+        ``lift_timeout``, ``blend_time``, ``f_on``, ``f_off``, ``dwell``).
+
+    Returns
+    -------
+    ReplayTrace
+        ``completed`` is False with the reason in ``end`` when the run stopped
+        early (no surface found within the search distance, a safety limit).
+
+    Raises
+    ------
+    DataError
+        A malformed program or environment, an unknown arm or setting, a start
+        pose out of the arm's reach.
+    """
+    if not isinstance(program, TaskProgram):
+        raise DataError(f"program: expected a TaskProgram, got {type(program).__name__}", "program")
+    if baseline not in (None, "playback"):
+        raise DataError(f"baseline: expected 'playback' or None, got {baseline!r}", "baseline")
+    env_d = _env_dict(env)
+    out = _core.replay_program(
+        program.to_dict(),
+        arm,
+        env_d,
+        rigid,
+        float(feedback_ratio),
+        float(force_noise),
+        float(angle_noise),
+        float(torque_noise),
+        int(seed),
+        float(playback_stiffness) if baseline == "playback" else None,
+        dict(config),
+    )
+    mode = np.asarray(out["mode"], dtype=np.int64)
+    return ReplayTrace(
+        t=out["t"],
+        p=out["tip"],
+        f=out["force"],
+        q=out["q"],
+        tau=out["tau_j"],
+        f_true=out["force_true"],
+        penetration=out["penetration"],
+        segment=mode >> 4,
+        mode=mode & 15,
+        p_set=out["setpoint_position"],
+        f_set=out["setpoint_force"],
+        end=str(out["end"]),
+        completed=bool(out["completed"]),
+        arm=arm,
+        env=env_d,
+        baseline=baseline,
+    )
+
+
+def _unit(v: Any) -> Array:
+    a = np.asarray(v, dtype=np.float64)
+    return a / np.linalg.norm(a)
+
+
+def _runs_below(x: NDArray[np.bool_], min_len: int) -> int:
+    """How many maximal runs of True in ``x`` last at least ``min_len`` samples."""
+    if x.size == 0:
+        return 0
+    padded = np.concatenate([[False], x, [False]])
+    edges = np.flatnonzero(np.diff(padded.astype(np.int8)))
+    lengths = edges[1::2] - edges[::2]
+    return int(np.count_nonzero(lengths >= min_len))
+
+
+def evaluate(
+    trace: ReplayTrace,
+    program: TaskProgram,
+    env: Any = None,
+    *,
+    loss_threshold: float = 0.5,
+    loss_duration: float = 0.005,
+    grace: float = 0.1,
+    impact_window: float = 0.2,
+) -> dict[str, Any]:
+    """Score a replay against the program it replayed.
+
+    Everything is computed from the TRUE contact force along the replay
+    environment's surface normal (for each contact segment, the surface whose
+    normal is closest to the segment's).
+
+    Returns
+    -------
+    dict
+        ``completed`` (bool) and ``reason`` (when not completed);
+        ``contact_losses``: after ``grace`` (100 ms) from a contact segment's
+        first touch, each time the normal force stays below
+        ``loss_threshold`` (0.5 N) for ``loss_duration`` (5 ms) or more;
+        ``force_rms_error_rel``: RMS of the normal force minus the
+        demonstrated profile (aligned at the detected contact onset) over the
+        contact segments, divided by the mean demonstrated normal force
+        (``None`` when contact never happened); ``path_rms_error``: RMS of
+        the tip's distance from the demonstrated tangential path, along the
+        surface, m; ``impact_peak``: the largest normal force within
+        ``impact_window`` of a first touch, N; ``contact_segments``: how many
+        of the program's contact segments were reached.
+    """
+    env_d = _env_dict(env) if env is not None else trace.env
+    normals = [_unit(s["normal"]) for s in env_d["surfaces"]]
+    dt = float(np.median(np.diff(trace.t))) if trace.t.size > 1 else 1e-3
+    min_len = max(1, round(loss_duration / dt))
+    losses, reached, peak = 0, 0, 0.0
+    err2: list[Array] = []
+    demanded: list[Array] = []
+    path2: list[Array] = []
+    previous_end = 0
+    for k, seg in enumerate(program.segments):
+        if seg.kind != "contact":
+            continue
+        rows = np.flatnonzero((trace.segment == k) & (trace.mode == MODES.index("contact")))
+        if rows.size == 0:
+            continue
+        assert seg.normal is not None and seg.force_profile is not None and seg.tangential_path is not None
+        reached += 1
+        a, b = int(rows[0]), int(rows[-1])
+        seg_normal = _unit(seg.normal)
+        n = max(normals, key=lambda m: float(m @ seg_normal))
+        fn = -(trace.f_true @ n)
+        touching = np.flatnonzero(trace.penetration[previous_end : b + 1] > 0.0)
+        touch = previous_end + int(touching[0]) if touching.size else a
+        previous_end = b + 1
+        after = trace.t[touch : b + 1] - trace.t[touch]
+        window = fn[touch : b + 1]
+        losses += _runs_below(window[after >= grace] < loss_threshold, min_len)
+        peak = max(peak, float(np.max(window[after <= impact_window], initial=0.0)))
+        tau = seg.t_start + (trace.t[a : b + 1] - trace.t[a])
+        profile = seg.force_profile
+        f_demo = np.interp(tau, profile.t, profile.force)
+        err2.append((fn[a : b + 1] - f_demo) ** 2)
+        demanded.append(f_demo)
+        path = seg.tangential_path
+        p_demo = np.column_stack([np.interp(tau, path.t, path.p[:, i]) for i in range(3)])
+        d = trace.p[a : b + 1] - p_demo
+        d_along = d - np.outer(d @ n, n)
+        path2.append(np.sum(d_along**2, axis=1))
+    metrics: dict[str, Any] = {"completed": bool(trace.completed)}
+    if not trace.completed:
+        metrics["reason"] = trace.end
+    metrics["contact_segments"] = reached
+    metrics["contact_losses"] = losses
+    if err2:
+        e, f_d, p2 = np.concatenate(err2), np.concatenate(demanded), np.concatenate(path2)
+        mean = float(np.mean(f_d))
+        metrics["force_rms_error_rel"] = float(np.sqrt(np.mean(e)) / mean) if mean > 0 else None
+        metrics["path_rms_error"] = float(np.sqrt(np.mean(p2)))
+    else:
+        metrics["force_rms_error_rel"] = None
+        metrics["path_rms_error"] = None
+    metrics["impact_peak"] = peak
+    return metrics
