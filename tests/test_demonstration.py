@@ -94,3 +94,16 @@ def test_failed_save_leaves_nothing(
     with pytest.raises(OSError, match="disk full"):
         make_demo(rng).save(tmp_path / "d.csv")
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".npz"])
+def test_meta_round_trips(tmp_path: Path, suffix: str) -> None:
+    meta = {
+        "source": {"format": "rosbag2", "t0_ns": 1_700_000_000_000_000_123},
+        "preprocessing": {"rate": 500.0},
+    }
+    d = sr.Demonstration(np.arange(5.0), np.zeros((5, 3)), np.ones((5, 3)), meta=meta)
+    d.save(tmp_path / f"m{suffix}")
+    assert sr.Demonstration.load(tmp_path / f"m{suffix}").meta == meta
+    if suffix == ".csv":
+        assert (tmp_path / "m.meta.json").exists()

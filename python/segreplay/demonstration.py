@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import DataError
-from .fileio import atomic_path, dumps_truth, read_csv_table, truth_path, write_csv_table
+from .fileio import atomic_path, dumps_truth, meta_path, read_csv_table, truth_path, write_csv_table
 from .linalg import as_float64
 
 __all__ = ["Demonstration", "check_rows", "check_time"]
@@ -71,6 +71,10 @@ class Demonstration:
     truth : dict
         Ground truth when known (simulated scenes): ``contact_intervals``,
         ``surface_normal``, ...
+    meta : dict
+        JSON-able provenance: ``meta["source"]`` (where a bag's data came
+        from), ``meta["preprocessing"]`` (what :func:`segreplay.preprocess`
+        did). Saved beside a CSV as ``NAME.meta.json``, inside an NPZ.
 
     Raises
     ------
@@ -84,6 +88,7 @@ class Demonstration:
     q: NDArray[np.float64] | None = None
     tau: NDArray[np.float64] | None = None
     truth: dict[str, Any] = field(default_factory=dict)
+    meta: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         t = check_time(self.t)
@@ -97,6 +102,7 @@ class Demonstration:
             ncols = None if self.q is None else self.q.shape[1]
             object.__setattr__(self, "tau", check_rows(self.tau, "tau", n, ncols))
         object.__setattr__(self, "truth", dict(self.truth))
+        object.__setattr__(self, "meta", dict(self.meta))
 
     def __len__(self) -> int:
         return len(self.t)
@@ -127,14 +133,20 @@ class Demonstration:
                 cols.append(self.tau)
             table = np.hstack(cols)
             truth_text = dumps_truth(self.truth) if self.truth else None
+            meta_text = dumps_truth(self.meta) if self.meta else None
             with atomic_path(target) as tmp:
                 write_csv_table(tmp, header, table)
                 if truth_text is not None:
                     with atomic_path(truth_path(target)) as tmp_truth:
                         tmp_truth.write_text(truth_text, encoding="utf-8")
+                if meta_text is not None:
+                    with atomic_path(meta_path(target)) as tmp_meta:
+                        tmp_meta.write_text(meta_text, encoding="utf-8")
         elif suffix == ".npz":
             arrays: dict[str, Any] = {"t": self.t, "p": self.p, "f": self.f}
             arrays["truth"] = np.asarray(dumps_truth(self.truth))
+            if self.meta:
+                arrays["meta"] = np.asarray(dumps_truth(self.meta))
             if self.q is not None:
                 arrays["q"] = self.q
             if self.tau is not None:
@@ -145,19 +157,36 @@ class Demonstration:
             raise DataError(f"{target}: unknown demonstration format {suffix!r} (use .csv or .npz)", "path")
 
     @classmethod
-    def load(cls, path: str | os.PathLike[str]) -> Demonstration:
-        """Read a ``.csv`` (with ``NAME.truth.json`` if present) or ``.npz`` demonstration.
+    def load(cls, path: str | os.PathLike[str], **bag_options: Any) -> Demonstration:
+        """Read a demonstration: ``.csv`` (with ``NAME.truth.json`` and ``NAME.meta.json``
+        if present), ``.npz``, or a ROS 2 bag (a directory, ``.mcap`` or ``.db3``).
+
+        Parameters
+        ----------
+        path : path
+            The file or bag directory; the format follows from the suffix.
+        **bag_options
+            For bags only: ``wrench_topic``, ``pose_topic``, ``wrench_frame``,
+            ``tool_frame``, ``align``, ``time_source`` (see
+            :func:`segreplay.rosbag.load_bag`).
 
         Raises
         ------
         DataError
             Unknown format, a malformed or truncated file (naming the column
-            and first bad row), or invalid data.
+            and first bad row), invalid data, or bag options for a CSV/NPZ.
         OSError
             The file cannot be read.
         """
         source = Path(path)
         suffix = source.suffix.lower()
+        if source.is_dir() or suffix in (".mcap", ".db3"):
+            from .rosbag import load_bag
+
+            return load_bag(source, **bag_options)
+        if bag_options:
+            name = next(iter(bag_options))
+            raise DataError(f"{name}: only ROS 2 bags take {name}=, not {suffix or 'this'} files", name)
         if suffix == ".csv":
             header, table = read_csv_table(source)
             qcols = [i for i, h in enumerate(header) if h.startswith("q")]
@@ -166,13 +195,8 @@ class Demonstration:
             extra = [header[i] for i in range(len(header)) if i not in known]
             if extra:
                 raise DataError(f"{source}: unknown column {extra[0]!r}", extra[0])
-            truth: dict[str, Any] = {}
-            tp = truth_path(source)
-            if tp.exists():
-                try:
-                    truth = json.loads(tp.read_text(encoding="utf-8"))
-                except json.JSONDecodeError as e:
-                    raise DataError(f"{tp}: not valid JSON ({e.msg} at line {e.lineno})", "truth") from None
+            truth = _read_json_beside(truth_path(source), "truth")
+            meta = _read_json_beside(meta_path(source), "meta")
             return cls(
                 t=table[:, 0],
                 p=table[:, 1:4],
@@ -180,6 +204,7 @@ class Demonstration:
                 q=table[:, qcols] if qcols else None,
                 tau=table[:, tcols] if tcols else None,
                 truth=truth,
+                meta=meta,
             )
         if suffix == ".npz":
             try:
@@ -188,6 +213,7 @@ class Demonstration:
                     if missing:
                         raise DataError(f"{source}: missing array {missing[0]!r}", missing[0])
                     truth = json.loads(str(z["truth"])) if "truth" in z.files else {}
+                    meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
                     return cls(
                         t=z["t"],
                         p=z["p"],
@@ -195,9 +221,25 @@ class Demonstration:
                         q=z["q"] if "q" in z.files else None,
                         tau=z["tau"] if "tau" in z.files else None,
                         truth=truth,
+                        meta=meta,
                     )
             except (zipfile.BadZipFile, EOFError, ValueError) as e:
                 if isinstance(e, DataError):
                     raise
                 raise DataError(f"{source}: not a readable .npz file ({e})", "path") from None
-        raise DataError(f"{source}: unknown demonstration format {suffix!r} (use .csv or .npz)", "path")
+        raise DataError(
+            f"{source}: unknown demonstration format {suffix!r} (use .csv, .npz or a ROS 2 bag)", "path"
+        )
+
+
+def _read_json_beside(path: Path, field: str) -> dict[str, Any]:
+    """The JSON object in ``path`` ({} when there is no such file)."""
+    if not path.exists():
+        return {}
+    try:
+        value = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as e:
+        raise DataError(f"{path}: not valid JSON ({e.msg} at line {e.lineno})", field) from None
+    if not isinstance(value, dict):
+        raise DataError(f"{path}: expected a JSON object, got {type(value).__name__}", field)
+    return value

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from .errors import DataError
 
-__all__ = ["atomic_path", "read_csv_table", "truth_path", "write_csv_table"]
+__all__ = ["atomic_path", "meta_path", "read_csv_table", "truth_path", "write_csv_table"]
 
 BASE_COLUMNS = ("t", "x", "y", "z", "fx", "fy", "fz")
 
@@ -44,6 +44,12 @@ def truth_path(csv_path: str | os.PathLike[str]) -> Path:
     """``NAME.truth.json`` beside ``NAME.csv``."""
     p = Path(csv_path)
     return p.with_name(p.stem + ".truth.json")
+
+
+def meta_path(csv_path: str | os.PathLike[str]) -> Path:
+    """``NAME.meta.json`` (provenance, preprocessing) beside ``NAME.csv``."""
+    p = Path(csv_path)
+    return p.with_name(p.stem + ".meta.json")
 
 
 def _jsonable(x: Any) -> Any:
