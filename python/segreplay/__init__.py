@@ -22,6 +22,7 @@ from .estimation import (
     rolling_wls_diagnostics,
 )
 from .linalg import svd3
+from .preprocess import Preprocessing, preprocess
 
 __version__: str = _core.__version__
 
@@ -29,10 +30,12 @@ __all__ = [
     "DataError",
     "Demonstration",
     "ImpedanceEstimate",
+    "Preprocessing",
     "SegreplayError",
     "WlsDiagnostics",
     "__version__",
     "estimate_impedance",
+    "preprocess",
     "rolling_wls",
     "rolling_wls_diagnostics",
     "svd3",

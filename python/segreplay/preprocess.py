@@ -1,0 +1,319 @@
+"""Real recordings made usable: force sign, held force samples, uniform time grid, free-space bias.
+
+:func:`preprocess` runs four steps, in this order, and returns what it did
+as a :class:`Preprocessing` report (also stored as a JSON-able dict in the
+result's ``meta["preprocessing"]``):
+
+1. **Force sign.** DESIGN.md's ``f`` is the force the tool exerts on the
+   environment. A sensor that reports the force on the tool
+   (``force_on="tool"``) is negated.
+2. **Held force samples.** A force sensor slower than the position stream
+   repeats its last value (zero-order hold): runs of bit-identical rows.
+   When the median run is two samples or longer, the force is replaced by
+   linear interpolation between the true updates (the first sample of each
+   run), which removes the staircase without shifting it in time by more
+   than the sensor's own latency. Isolated repeats (quantised sensors, a
+   noiseless simulation) are left alone.
+3. **Uniform grid.** Jittered or non-uniform timestamps are resampled onto
+   ``t[0] + k / rate`` with linear interpolation of ``p``, ``f``, ``q`` and
+   ``tau`` (exact for piecewise-linear signals; for smooth ones the error is
+   at most ``max|x''| Δt² / 8``, far below sensor noise at 50 Hz–1 kHz). The
+   rate defaults to the inverse of the median step. Gaps longer than five
+   median steps are bridged linearly and reported in ``notes``.
+4. **Free-space bias.** The force offset of an unloaded sensor is estimated
+   on the first *quiet* part of the recording — at least ``min_quiet``
+   seconds where every force component's rolling standard deviation stays
+   below four times its noise floor (its 10th percentile over the
+   recording; windows of ``quiet_window``, at least 10 samples) and
+   the tool moves slower than ``max_speed`` — and subtracted. A
+   demonstration starts in free space (approach → contact → ...); give
+   ``bias_interval`` when a recording does not.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .demonstration import Demonstration
+from .errors import DataError
+
+__all__ = ["Preprocessing", "detect_holds", "preprocess"]
+
+Array = NDArray[np.float64]
+ForceOn = Literal["environment", "tool"]
+
+
+@dataclass(frozen=True)
+class Preprocessing:
+    """What :func:`preprocess` did to a recording.
+
+    Attributes
+    ----------
+    force_on : {"environment", "tool"}
+        What the input force was; ``force_negated`` whether it was negated.
+    n_in, n_out : int
+        Samples before and after.
+    rate_in : float
+        Median input rate, Hz. ``rate`` the output rate, Hz.
+    jitter : float
+        Largest ``|Δt − median Δt| / median Δt`` of the input.
+    max_gap : float
+        Longest input step, s.
+    resampled : bool
+        Whether the samples were moved onto a new uniform grid.
+    force_hold : float
+        Median run of identical force rows (1: every sample is new).
+    force_update_rate : float
+        Rate of true force updates, Hz.
+    holds_interpolated : bool
+        Whether held force samples were replaced by interpolation.
+    bias : list of 3 floats or None
+        The free-space force bias removed, N (``None``: none removed).
+    bias_interval : [t0, t1] or None
+        Where it was estimated, s.
+    force_noise : list of 3 floats or None
+        Noise floor of each force component used for the quiet test, N.
+    notes : list of str
+        Anything else worth knowing (gaps, rate outside 50 Hz–1 kHz, no
+        quiet part found).
+    """
+
+    force_on: str
+    force_negated: bool
+    n_in: int
+    n_out: int
+    rate_in: float
+    rate: float
+    jitter: float
+    max_gap: float
+    resampled: bool
+    force_hold: float
+    force_update_rate: float
+    holds_interpolated: bool
+    bias: list[float] | None = None
+    bias_interval: list[float] | None = None
+    force_noise: list[float] | None = None
+    notes: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-able dict (for a demonstration's or a program's metadata)."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> Preprocessing:
+        """The inverse of :meth:`to_dict`."""
+        try:
+            return cls(**d)
+        except TypeError as e:
+            raise DataError(f"preprocessing: not a Preprocessing record ({e})", "preprocessing") from None
+
+
+def detect_holds(f: Array) -> tuple[NDArray[np.bool_], float]:
+    """Which rows of ``f`` are true updates (differ from the previous row), and the median run length."""
+    updates = np.ones(len(f), dtype=bool)
+    updates[1:] = (f[1:] != f[:-1]).any(axis=1)
+    idx = np.flatnonzero(updates)
+    runs = np.diff(np.append(idx, len(f)))
+    return updates, float(np.median(runs)) if len(runs) else 1.0
+
+
+def _rolling(x: Array, w: int) -> tuple[Array, Array]:
+    """Rolling mean and standard deviation of the columns of ``x`` over windows of ``w`` samples.
+
+    Row ``i`` describes ``x[i : i + w]``; sums are formed about the median
+    so that a large offset does not cancel the variance.
+    """
+    x = x - np.median(x, axis=0)
+    c1 = np.vstack([np.zeros((1, x.shape[1])), np.cumsum(x, axis=0)])
+    c2 = np.vstack([np.zeros((1, x.shape[1])), np.cumsum(x * x, axis=0)])
+    s1 = c1[w:] - c1[:-w]
+    s2 = c2[w:] - c2[:-w]
+    mean = s1 / w
+    var = np.maximum(s2 / w - mean * mean, 0.0)
+    return mean, np.sqrt(var)
+
+
+def _first_quiet(
+    t: Array, p: Array, f: Array, window: int, min_quiet: float, max_speed: float | None
+) -> tuple[slice | None, Array]:
+    """The samples of the first quiet run (or None) and the per-axis force noise floor."""
+    _, fstd = _rolling(f, window)
+    floor = np.maximum(np.percentile(fstd, 10, axis=0), 1e-3)
+    quiet = (fstd <= 4.0 * floor).all(axis=1)
+    if max_speed is not None:
+        dt = t[window - 1 :] - t[: len(t) - window + 1]
+        speed = np.linalg.norm(p[window - 1 :] - p[: len(p) - window + 1], axis=1) / dt
+        quiet &= speed <= max_speed
+    # Windows i .. j quiet ⇒ samples i .. j + window − 1 quiet.
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], quiet.astype(np.int8), [0]])))
+    for start, stop in zip(edges[::2], edges[1::2], strict=True):
+        last = stop - 1 + window - 1
+        if t[last] - t[start] >= min_quiet:
+            return slice(int(start), int(last) + 1), floor
+    return None, floor
+
+
+def preprocess(
+    demo: Demonstration,
+    *,
+    force_on: ForceOn = "environment",
+    rate: float | None = None,
+    remove_bias: bool = True,
+    interpolate_holds: bool = True,
+    bias_interval: tuple[float, float] | None = None,
+    min_quiet: float = 0.1,
+    quiet_window: float = 0.05,
+    max_speed: float | None = 0.1,
+) -> tuple[Demonstration, Preprocessing]:
+    """Make a real recording ready for analysis (see the module notes for each step).
+
+    Parameters
+    ----------
+    demo : Demonstration
+        The recording as loaded.
+    force_on : {"environment", "tool"}
+        What the recorded force acts on. ``"tool"`` (many F/T sensors) is
+        negated into DESIGN.md's convention.
+    rate : float, optional
+        Output rate, Hz. Default: the inverse median step (no resampling
+        when the input is already uniform).
+    remove_bias : bool
+        Estimate the free-space force bias and subtract it.
+    interpolate_holds : bool
+        Replace held force samples by interpolation between true updates.
+    bias_interval : (t0, t1), optional
+        Estimate the bias here instead of on the first quiet part.
+    min_quiet : float
+        Shortest quiet part used for the bias, s.
+    quiet_window : float
+        Window of the rolling force variance, s (at least 10 samples).
+    max_speed : float or None
+        Fastest tool speed (m/s) a quiet part may have; ``None``: any.
+
+    Returns
+    -------
+    (Demonstration, Preprocessing)
+        The cleaned demonstration (truth kept; ``meta["preprocessing"]`` set)
+        and the report.
+
+    Raises
+    ------
+    DataError
+        An unknown ``force_on``, a rate that is not positive and finite, a
+        ``bias_interval`` outside the recording, or fewer than two samples.
+
+    Examples
+    --------
+    >>> import numpy as np, segreplay as sr
+    >>> t = np.cumsum(np.full(500, 2e-3) + np.random.default_rng(0).uniform(-4e-4, 4e-4, 500))
+    >>> demo = sr.Demonstration(t, np.zeros((500, 3)), np.tile([0.2, 0.0, -0.1], (500, 1)))
+    >>> clean, report = sr.preprocess(demo)
+    >>> report.resampled, round(report.rate), np.round(report.bias, 3).tolist()
+    (True, 500, [0.2, 0.0, -0.1])
+    """
+    if force_on not in ("environment", "tool"):
+        raise DataError(f"force_on: expected 'environment' or 'tool', got {force_on!r}", "force_on")
+    if len(demo) < 2:
+        raise DataError(f"demo: need at least 2 samples, got {len(demo)}", "t")
+    notes: list[str] = []
+    t, p = demo.t, demo.p
+    f = -demo.f if force_on == "tool" else demo.f.copy()
+
+    # 2. held force samples
+    updates, hold = detect_holds(f)
+    n_updates = int(updates.sum())
+    interpolated = bool(interpolate_holds and hold >= 2.0 and n_updates >= 2)
+    if interpolated:
+        tu = t[updates]
+        f = np.column_stack([np.interp(t, tu, f[updates, k]) for k in range(3)])
+    duration = float(t[-1] - t[0])
+    update_rate = (n_updates - 1) / duration if n_updates > 1 else 0.0
+
+    # 3. uniform grid
+    dt = np.diff(t)
+    med = float(np.median(dt))
+    rate_in = 1.0 / med
+    jitter = float(np.max(np.abs(dt - med)) / med)
+    max_gap = float(dt.max())
+    if max_gap > 5 * med:
+        i = int(np.argmax(dt))
+        notes.append(f"gap of {max_gap:.4g} s after t = {t[i]:.4g} s bridged by linear interpolation")
+    if rate is None:
+        out_rate = rate_in
+    else:
+        out_rate = float(rate)
+        if not np.isfinite(out_rate) or out_rate <= 0:
+            raise DataError(f"rate: expected a positive rate in Hz, got {rate!r}", "rate")
+    resample = jitter > 1e-6 or abs(out_rate - rate_in) > 1e-9 * rate_in
+    q, tau = demo.q, demo.tau
+    if resample:
+        n_out = int(np.floor(duration * out_rate + 1e-9)) + 1
+        if n_out < 2:
+            raise DataError(f"rate: {out_rate:g} Hz leaves fewer than 2 samples over {duration:g} s", "rate")
+        grid = t[0] + np.arange(n_out) / out_rate
+
+        def interp(x: Array) -> Array:
+            return np.column_stack([np.interp(grid, t, x[:, k]) for k in range(x.shape[1])])
+
+        p, f = interp(p), interp(f)
+        q = None if q is None else interp(q)
+        tau = None if tau is None else interp(tau)
+        t = grid
+    if not 50.0 <= out_rate <= 1000.0 * (1 + 1e-9):
+        notes.append(f"rate {out_rate:.4g} Hz is outside the tested 50 Hz–1 kHz")
+
+    # 4. free-space bias
+    bias: Array | None = None
+    where: list[float] | None = None
+    noise: list[float] | None = None
+    if remove_bias:
+        if bias_interval is not None:
+            t0, t1 = (float(x) for x in bias_interval)
+            sel = (t >= t0) & (t <= t1)
+            if t1 < t0 or sel.sum() < 1:
+                raise DataError(
+                    f"bias_interval: [{t0:g}, {t1:g}] s holds no samples (t spans {t[0]:g}–{t[-1]:g} s)",
+                    "bias_interval",
+                )
+            bias = np.median(f[sel], axis=0)
+            where = [float(t[sel][0]), float(t[sel][-1])]
+        else:
+            window = max(10, round(quiet_window * out_rate))
+            if window >= len(t):
+                notes.append("recording too short to find a quiet part: no bias removed")
+            else:
+                found, floor = _first_quiet(t, p, f, window, min_quiet, max_speed)
+                noise = floor.tolist()
+                if found is None:
+                    notes.append(f"no quiet free-space part of {min_quiet:g} s found: no bias removed")
+                else:
+                    bias = np.mean(f[found], axis=0)
+                    where = [float(t[found.start]), float(t[found.stop - 1])]
+        if bias is not None:
+            f = f - bias
+
+    report = Preprocessing(
+        force_on=force_on,
+        force_negated=force_on == "tool",
+        n_in=len(demo),
+        n_out=len(t),
+        rate_in=rate_in,
+        rate=out_rate,
+        jitter=jitter,
+        max_gap=max_gap,
+        resampled=bool(resample),
+        force_hold=hold,
+        force_update_rate=float(update_rate),
+        holds_interpolated=interpolated,
+        bias=None if bias is None else [float(x) for x in bias],
+        bias_interval=where,
+        force_noise=noise,
+        notes=notes,
+    )
+    meta = dict(demo.meta)
+    meta["preprocessing"] = report.to_dict()
+    return Demonstration(t=t, p=p, f=f, q=q, tau=tau, truth=demo.truth, meta=meta), report
