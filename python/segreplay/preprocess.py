@@ -209,7 +209,7 @@ def preprocess(
     Examples
     --------
     >>> import numpy as np, segreplay as sr
-    >>> t = np.cumsum(np.full(500, 2e-3) + np.random.default_rng(0).uniform(-4e-4, 4e-4, 500))
+    >>> t = (np.arange(500) + np.random.default_rng(0).uniform(-0.2, 0.2, 500)) * 2e-3  # jittered 500 Hz
     >>> demo = sr.Demonstration(t, np.zeros((500, 3)), np.tile([0.2, 0.0, -0.1], (500, 1)))
     >>> clean, report = sr.preprocess(demo)
     >>> report.resampled, round(report.rate), np.round(report.bias, 3).tolist()
