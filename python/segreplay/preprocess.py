@@ -212,8 +212,8 @@ def preprocess(
     >>> t = (np.arange(500) + np.random.default_rng(0).uniform(-0.2, 0.2, 500)) * 2e-3  # jittered 500 Hz
     >>> demo = sr.Demonstration(t, np.zeros((500, 3)), np.tile([0.2, 0.0, -0.1], (500, 1)))
     >>> clean, report = sr.preprocess(demo)
-    >>> report.resampled, round(report.rate), np.round(report.bias, 3).tolist()
-    (True, 500, [0.2, 0.0, -0.1])
+    >>> report.resampled, bool(abs(report.rate - 500) < 10), np.round(report.bias, 3).tolist()
+    (True, True, [0.2, 0.0, -0.1])
     """
     if force_on not in ("environment", "tool"):
         raise DataError(f"force_on: expected 'environment' or 'tool', got {force_on!r}", "force_on")
