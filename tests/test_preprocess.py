@@ -128,7 +128,7 @@ def test_bias_interval_and_no_quiet_part(rng: np.random.Generator) -> None:
     f = np.column_stack([np.sin(40 * t), np.cos(33 * t), 5 * np.sin(7 * t)]) + 0.01 * rng.standard_normal(
         (3000, 3)
     )
-    moving = np.column_stack([0.2 * t, np.zeros_like(t), np.full_like(t, 0.3)])  # 0.2 m/s throughout
+    moving = np.column_stack([0.5 * t, np.zeros_like(t), np.full_like(t, 0.3)])  # 0.5 m/s throughout
     d = sr.Demonstration(t, moving, f + BIAS)
     _, rep = sr.preprocess(d)
     assert rep.bias is None and any("no quiet free-space part" in n for n in rep.notes)
@@ -174,5 +174,15 @@ def test_report_round_trips_through_json_and_files(rng: np.random.Generator, tmp
 
 def test_detect_holds() -> None:
     f = np.repeat(np.arange(12.0), 3)[:, None] * np.ones((1, 3))
-    updates, run = detect_holds(f)
-    assert run == 3.0 and updates.sum() == 12 and updates[::3].all()
+    knots, run = detect_holds(f)
+    assert run == 3.0 and knots.sum() == 12 and knots[::3].all()
+    # a constant stretch (20 samples) inside the held stream stays constant
+    g = np.concatenate([f[:18], np.full((20, 3), 99.0), f[18:] + 10])
+    knots, run = detect_holds(g)
+    assert run == 3.0 and knots[18] and knots[37] and not knots[19:37].any()
+    # noiseless piecewise-constant data (two long runs) are not a held sensor
+    h = np.repeat([[0.0, 0.0, -0.5], [0.0, 0.0, -5.5]], 500, axis=0)
+    assert detect_holds(h)[1] == 1.0
+    clean, rep = sr.preprocess(sr.Demonstration(np.arange(1000) * 1e-3, np.zeros((1000, 3)), h))
+    assert not rep.holds_interpolated and rep.bias == [0.0, 0.0, -0.5]
+    np.testing.assert_array_equal(clean.f, h - [0.0, 0.0, -0.5])

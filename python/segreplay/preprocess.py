@@ -8,12 +8,13 @@ result's ``meta["preprocessing"]``):
    environment. A sensor that reports the force on the tool
    (``force_on="tool"``) is negated.
 2. **Held force samples.** A force sensor slower than the position stream
-   repeats its last value (zero-order hold): runs of bit-identical rows.
-   When the median run is two samples or longer, the force is replaced by
-   linear interpolation between the true updates (the first sample of each
-   run), which removes the staircase without shifting it in time by more
-   than the sensor's own latency. Isolated repeats (quantised sensors, a
-   noiseless simulation) are left alone.
+   repeats its last value (zero-order hold): regular runs of bit-identical
+   rows. When the typical run is two samples or longer and the runs are
+   regular (see :func:`detect_holds`), the force is replaced by linear
+   interpolation between the true updates (the first sample of each run),
+   which removes the staircase without shifting it in time by more than the
+   sensor's own latency. Isolated repeats (quantised sensors) and constant
+   stretches (a noiseless simulation in free space) are left alone.
 3. **Uniform grid.** Jittered or non-uniform timestamps are resampled onto
    ``t[0] + k / rate`` with linear interpolation of ``p``, ``f``, ``q`` and
    ``tau`` (exact for piecewise-linear signals; for smooth ones the error is
@@ -113,12 +114,35 @@ class Preprocessing:
 
 
 def detect_holds(f: Array) -> tuple[NDArray[np.bool_], float]:
-    """Which rows of ``f`` are true updates (differ from the previous row), and the median run length."""
-    updates = np.ones(len(f), dtype=bool)
+    """Held samples of a zero-order-hold sensor in ``f``.
+
+    Returns
+    -------
+    knots : (N,) bool array
+        The samples to interpolate between: every true update (a row that
+        differs from the previous one) and, inside a run more than twice the
+        typical hold, its last sample too (a genuinely constant stretch stays
+        constant instead of becoming a ramp).
+    hold : float
+        The typical run of identical rows (the median), or 1.0 when the runs
+        are not the regular pattern of a slower sensor (fewer than 10 updates,
+        or under 80 % of runs within one sample of the median).
+    """
+    n = len(f)
+    updates = np.ones(n, dtype=bool)
     updates[1:] = (f[1:] != f[:-1]).any(axis=1)
     idx = np.flatnonzero(updates)
-    runs = np.diff(np.append(idx, len(f)))
-    return updates, float(np.median(runs)) if len(runs) else 1.0
+    runs = np.diff(np.append(idx, n))
+    if len(runs) < 10:
+        return updates, 1.0
+    h = float(np.median(runs))
+    regular = float(np.mean(np.abs(runs[:-1] - h) <= 1.0))
+    if h < 2.0 or regular < 0.8:
+        return updates, 1.0
+    knots = updates.copy()
+    long = runs > 2 * h
+    knots[idx[long] + runs[long] - 1] = True
+    return knots, h
 
 
 def _rolling(x: Array, w: int) -> tuple[Array, Array]:
@@ -167,7 +191,7 @@ def preprocess(
     bias_interval: tuple[float, float] | None = None,
     min_quiet: float = 0.1,
     quiet_window: float = 0.05,
-    max_speed: float | None = 0.1,
+    max_speed: float | None = 0.25,
 ) -> tuple[Demonstration, Preprocessing]:
     """Make a real recording ready for analysis (see the module notes for each step).
 
@@ -224,12 +248,12 @@ def preprocess(
     f = -demo.f if force_on == "tool" else demo.f.copy()
 
     # 2. held force samples
-    updates, hold = detect_holds(f)
-    n_updates = int(updates.sum())
-    interpolated = bool(interpolate_holds and hold >= 2.0 and n_updates >= 2)
+    knots, hold = detect_holds(f)
+    n_updates = 1 + int((f[1:] != f[:-1]).any(axis=1).sum())
+    interpolated = bool(interpolate_holds and hold >= 2.0)
     if interpolated:
-        tu = t[updates]
-        f = np.column_stack([np.interp(t, tu, f[updates, k]) for k in range(3)])
+        tk = t[knots]
+        f = np.column_stack([np.interp(t, tk, f[knots, k]) for k in range(3)])
     duration = float(t[-1] - t[0])
     update_rate = (n_updates - 1) / duration if n_updates > 1 else 0.0
 

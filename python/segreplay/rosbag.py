@@ -38,6 +38,7 @@ with :func:`segreplay.preprocess`.
 
 from __future__ import annotations
 
+import errno
 import os
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -94,7 +95,7 @@ def _rosbags() -> tuple[Any, Typestore]:
 
 def _check_path(path: Path) -> None:
     if not path.exists():
-        raise FileNotFoundError(f"{path}: no such file or directory")
+        raise FileNotFoundError(errno.ENOENT, "No such file or directory", str(path))
     if path.is_dir():
         if not (path / "metadata.yaml").exists():
             raise DataError(f"{path}: not a ROS 2 bag directory (no metadata.yaml)", "path")
