@@ -109,3 +109,22 @@ def test_bad_trace_and_path(tmp_path: Path, demo: sr.Demonstration) -> None:
     with pytest.raises(sr.DataError, match=r"figures are written as \.png"):
         figures.plot_demonstration(demo, tmp_path / "demo.jpg")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_spans_of_program_json_and_objects() -> None:
+    doc = {"segments": [{"kind": k, "t_start": a, "t_end": b, "normal": [0, 0, 1]} for a, b, k in SPANS]}
+    assert figures.spans_of(doc) == SPANS
+
+    class Seg:
+        def __init__(self, a: float, b: float, kind: str) -> None:
+            self.t_start, self.t_end, self.kind = a, b, kind
+
+    class Program:
+        def __init__(self) -> None:
+            self.segments = [Seg(*s) for s in SPANS]
+
+    assert figures.spans_of(Program()) == SPANS
+    with pytest.raises(sr.DataError, match="no 'segments'"):
+        figures.spans_of({"format": "segreplay.program"})
+    with pytest.raises(sr.DataError, match=r"segments\[0\]"):
+        figures.spans_of({"segments": [{"kind": "free", "t_start": 0.0}]})

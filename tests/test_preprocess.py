@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import segreplay as sr
 from segreplay.preprocess import Preprocessing, detect_holds
@@ -186,3 +188,24 @@ def test_detect_holds() -> None:
     clean, rep = sr.preprocess(sr.Demonstration(np.arange(1000) * 1e-3, np.zeros((1000, 3)), h))
     assert not rep.holds_interpolated and rep.bias == [0.0, 0.0, -0.5]
     np.testing.assert_array_equal(clean.f, h - [0.0, 0.0, -0.5])
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 2**31),
+    rate=st.sampled_from([50.0, 100.0, 250.0, 1000.0]),
+    jitter=st.floats(0.0, 0.45),
+)
+def test_piecewise_linear_signals_are_resampled_exactly(seed: int, rate: float, jitter: float) -> None:
+    """Linear interpolation is exact for linear signals, whatever the jitter: p(t) = a + b t."""
+    rng = np.random.default_rng(seed)
+    n = 200
+    t = (np.arange(n) + rng.uniform(-jitter, jitter, n)) / rate
+    a, b = rng.standard_normal(3), rng.standard_normal(3)
+    d = sr.Demonstration(t, a + np.outer(t, b), np.outer(t, b))
+    clean, rep = sr.preprocess(d, remove_bias=False)
+    np.testing.assert_allclose(clean.p, a + np.outer(clean.t, b), atol=1e-12)
+    np.testing.assert_allclose(clean.f, np.outer(clean.t, b), atol=1e-12)
+    # uniform within the 1e-6 relative jitter below which the input is kept as it is
+    np.testing.assert_allclose(np.diff(clean.t), 1.0 / rep.rate, rtol=2e-6)
+    assert clean.t[0] == t[0] and clean.t[-1] <= t[-1]

@@ -11,6 +11,9 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 
 import segreplay as sr
 from segreplay.rosbag import bag_topics, load_bag, quat_to_matrix, slerp
@@ -224,3 +227,44 @@ def test_slerp_matches_constant_rate_rotation() -> None:
     flipped = yaw_quat(t) * np.where(np.arange(11) % 2, -1.0, 1.0)[:, None]
     r = quat_to_matrix(slerp(t, flipped, tq))
     np.testing.assert_allclose(r, quat_to_matrix(want), atol=1e-12)
+
+
+def test_unstamped_headers_and_bag_time(tmp_path: Path) -> None:
+    topics = standard_topics()
+    # zero header stamps (a driver that never sets them): the bag's receive time still works
+    topics["/ft_sensor/wrench"] = [
+        (ns, wrench_msg(0, "tool", F_TOOL)) for ns, _ in topics["/ft_sensor/wrench"]
+    ]
+    bag = write_bag(tmp_path / "bag", "mcap", topics)
+    with pytest.raises(sr.DataError, match=r"message 0 has no header stamp \(use time_source='bag'\)"):
+        load_bag(bag)
+    d = load_bag(bag, time_source="bag")
+    assert len(d) == 1000 and d.meta["source"]["time_source"] == "bag"
+    np.testing.assert_allclose(d.f, expected_force(d.t), atol=1e-9)
+
+
+def test_streams_that_do_not_overlap(tmp_path: Path) -> None:
+    topics = standard_topics()
+    late = [(ns + 5 * 10**9, m) for ns, m in topics["/tool_pose"]]
+    topics["/tool_pose"] = [(ns, pose_msg(ns, "base", [0, 0, 0], [0, 0, 0, 1], "tool")) for ns, _ in late]
+    bag = write_bag(tmp_path / "bag", "db3", topics)
+    with pytest.raises(sr.DataError, match="do not overlap in time"):
+        load_bag(bag)
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    q=arrays(np.float64, (6, 4), elements=st.floats(-1, 1)).filter(
+        lambda a: bool((np.linalg.norm(a, axis=1) > 0.1).all())
+    ),
+    u=st.floats(0.0, 5.0),
+)
+def test_slerp_is_a_unit_rotation_through_the_samples(q: np.ndarray, u: float) -> None:
+    t = np.arange(6.0)
+    out = slerp(t, q, np.array([u, *t]))
+    np.testing.assert_allclose(np.linalg.norm(out, axis=1), 1.0, atol=1e-12)
+    r = quat_to_matrix(out)
+    np.testing.assert_allclose(r @ np.swapaxes(r, 1, 2), np.broadcast_to(np.eye(3), r.shape), atol=1e-12)
+    np.testing.assert_allclose(np.linalg.det(r), 1.0, atol=1e-12)
+    # at the sample times it reproduces the samples' rotations
+    np.testing.assert_allclose(r[1:], quat_to_matrix(q), atol=1e-12)

@@ -36,6 +36,7 @@ __all__ = [
     "plot_stiffness",
     "plot_timeline",
     "save_png",
+    "spans_of",
 ]
 
 Span = tuple[float, float, str]
@@ -66,6 +67,22 @@ def check_spans(spans: Iterable[Sequence[object]], name: str = "spans") -> list[
             raise DataError(f"{name}[{i}]: need finite t_start < t_end, got {a!r}, {b!r}", name, i)
         out.append((a, b, s[2]))
     return out
+
+
+def spans_of(program: object) -> list[Span]:
+    """The ``(t_start, t_end, kind)`` spans of a program: a program JSON dict
+    (``{"segments": [{"kind", "t_start", "t_end", ...}]}``) or any object whose
+    ``segments`` have ``kind``, ``t_start`` and ``t_end`` attributes."""
+    segments = program.get("segments") if isinstance(program, Mapping) else getattr(program, "segments", None)
+    if not isinstance(segments, Sequence):
+        raise DataError("program: no 'segments' list", "segments")
+    raw: list[tuple[object, object, object]] = []
+    for s in segments:
+        if isinstance(s, Mapping):
+            raw.append((s.get("t_start"), s.get("t_end"), s.get("kind")))
+        else:
+            raw.append((getattr(s, "t_start", None), getattr(s, "t_end", None), getattr(s, "kind", None)))
+    return check_spans(raw, "segments")
 
 
 def _kind_colours(spans: Sequence[Span]) -> dict[str, str]:

@@ -19,6 +19,7 @@ import numpy as np
 
 from .demonstration import Demonstration
 from .errors import DataError
+from .preprocess import detect_holds
 
 __all__ = ["describe", "format_description"]
 
@@ -42,6 +43,7 @@ def _describe_demo(demo: Demonstration) -> dict[str, Any]:
         "position_range_m": _ranges(demo.p, ["x", "y", "z"]),
         "force_range_n": _ranges(demo.f, ["fx", "fy", "fz"]),
         "force_max_norm_n": float(np.linalg.norm(demo.f, axis=1).max()),
+        "force_hold_samples": detect_holds(demo.f)[1],
         "joints": 0 if demo.q is None else int(demo.q.shape[1]),
         "joint_torques": demo.tau is not None,
         "truth_keys": sorted(demo.truth),
