@@ -268,3 +268,46 @@ def test_slerp_is_a_unit_rotation_through_the_samples(q: np.ndarray, u: float) -
     np.testing.assert_allclose(np.linalg.det(r), 1.0, atol=1e-12)
     # at the sample times it reproduces the samples' rotations
     np.testing.assert_allclose(r[1:], quat_to_matrix(q), atol=1e-12)
+
+
+def test_real_recording_pipeline_bag_to_stiffness(tmp_path: Path, rng: np.random.Generator) -> None:
+    """A table (k = 5000 N/m at z = 0.30) probed through a tool-frame F/T sensor that reports the
+    force on the tool with a bias, at 250 Hz, beside a jittered 1 kHz pose: load → preprocess →
+    estimate_impedance recovers k within 5 % and the free-space force within 0.1 N."""
+    k, z0 = 5000.0, 0.30
+    flip = np.array([1.0, 0.0, 0.0, 0.0])  # 180° about x: the tool's z points down
+    r = quat_to_matrix(flip[None])[0]
+    sensor_bias = np.array([0.3, -0.2, 2.0])
+
+    def z_of(t: np.ndarray) -> np.ndarray:
+        approach = 0.31 - 0.0115 * np.clip((t - 0.5) / 0.7, 0.0, 1.0)  # down to 0.2985 by 1.2 s
+        return approach + 0.0005 * np.sin(2 * np.pi * 3.0 * t) * (t > 1.2)
+
+    def f_env(t: np.ndarray) -> np.ndarray:
+        z = z_of(t)
+        return np.column_stack([np.zeros_like(t), np.zeros_like(t), -k * np.clip(z0 - z, 0.0, None)])
+
+    tp = (np.arange(3000) + rng.uniform(-0.2, 0.2, 3000)) * 1e-3
+    tw = np.arange(750) * 4e-3 + 1e-4
+    p = np.column_stack([0.4 + 0.02 * tp, np.zeros_like(tp), z_of(tp)])
+    f_sensor = (-f_env(tw)) @ r + sensor_bias + 0.05 * rng.standard_normal((750, 3))  # = Rᵀ(−f) + b
+    stamp = [T0_NS + round(x * 1e9) for x in tw]
+    poses = [T0_NS + round(x * 1e9) for x in tp]
+    topics = {
+        "/wrench": [(ns, wrench_msg(ns, "tool", f)) for ns, f in zip(stamp, f_sensor, strict=True)],
+        "/pose": [(ns, pose_msg(ns, "base", q, flip, "tool")) for ns, q in zip(poses, p, strict=True)],
+    }
+    demo = load_bag(write_bag(tmp_path / "bag", "mcap", topics))
+    assert demo.meta["source"]["aligned_on"] == "pose"
+    clean, rep = sr.preprocess(demo, force_on="tool")
+    assert rep.resampled and rep.rate == pytest.approx(1000.0, rel=0.01)
+    # contact begins at 1.109 s; the quiet part may reach one rolling window (50 ms) past it
+    assert rep.bias is not None and rep.bias_interval is not None and rep.bias_interval[1] < 1.109 + 0.05
+    np.testing.assert_allclose(rep.bias, -r @ sensor_bias, atol=0.02)  # the sensor bias, in base, negated
+    truth_f = f_env(clean.t)
+    free = clean.t < 1.0
+    assert np.abs(clean.f[free] - truth_f[free]).mean(axis=0).max() < 0.1
+    est = sr.estimate_impedance(clean, window=0.3)
+    contact = (clean.t > 1.5) & (clean.t < 2.7) & est.identifiable
+    assert contact.sum() > 500
+    assert np.median(est.K[contact, 2, 2]) == pytest.approx(k, rel=0.05)
