@@ -173,9 +173,9 @@ def describe(path: str | os.PathLike[str], **bag_options: Any) -> dict[str, Any]
 
 def _fmt(v: Any) -> str:
     if isinstance(v, float):
-        return f"{v:.6g}"
-    if isinstance(v, list) and all(isinstance(x, float) for x in v):
-        return "[" + ", ".join(f"{x:.4g}" for x in v) + "]"
+        return f"{v + 0.0:.6g}"  # + 0.0: no "-0"
+    if isinstance(v, list) and v and all(isinstance(x, float) for x in v):
+        return "[" + ", ".join(f"{x + 0.0:.4g}" for x in v) + "]"
     if isinstance(v, list):
         return ", ".join(_fmt(x) for x in v) if v else "none"
     if isinstance(v, dict):
