@@ -22,6 +22,7 @@ from .estimation import (
     rolling_wls_diagnostics,
 )
 from .linalg import svd3
+from .preprocess import Preprocessing, preprocess
 from .program import SegmentationAnalysis, TaskProgram, segment
 from .replay import ReplayTrace, evaluate, replay
 
@@ -31,6 +32,7 @@ __all__ = [
     "DataError",
     "Demonstration",
     "ImpedanceEstimate",
+    "Preprocessing",
     "ReplayTrace",
     "SegmentationAnalysis",
     "SegreplayError",
@@ -40,6 +42,7 @@ __all__ = [
     "datasets",
     "estimate_impedance",
     "evaluate",
+    "preprocess",
     "replay",
     "rolling_wls",
     "rolling_wls_diagnostics",
