@@ -1,0 +1,73 @@
+"""Options and helpers shared by the ``segreplay`` subcommands: the
+demonstration input (file or ROS 2 bag, with topic/frame choices) and its
+preprocessing, and atomic output paths."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+from typing import Any
+
+from .demonstration import Demonstration
+from .fileio import atomic_path
+from .preprocess import Preprocessing, preprocess
+
+__all__ = ["Handler", "add_bag_arguments", "add_input_arguments", "bag_options", "load_input", "output_path"]
+
+output_path = atomic_path
+"""``with output_path(path) as tmp:`` write ``tmp``; it is renamed onto ``path`` only on success."""
+
+Handler = Callable[[argparse.Namespace], int]
+
+
+def add_bag_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options choosing topics and frames when the input is a ROS 2 bag."""
+    g = parser.add_argument_group("ROS 2 bags")
+    g.add_argument("--wrench-topic", metavar="TOPIC", help="WrenchStamped topic (when the bag has several)")
+    g.add_argument("--pose-topic", metavar="TOPIC", help="PoseStamped/TransformStamped topic (when several)")
+    g.add_argument(
+        "--wrench-frame",
+        choices=("auto", "base", "tool"),
+        default="auto",
+        help="frame of the wrench (default auto: from its header frame_id)",
+    )
+    g.add_argument("--tool-frame", metavar="FRAME", help="the tool's frame name, for a PoseStamped topic")
+    g.add_argument(
+        "--time-source",
+        choices=("header", "bag"),
+        default="header",
+        help="header stamps or bag receive times",
+    )
+
+
+def bag_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The keyword arguments of :func:`segreplay.rosbag.load_bag` set on the command line."""
+    names = ("wrench_topic", "pose_topic", "tool_frame")
+    opts: dict[str, Any] = {n: getattr(args, n) for n in names if getattr(args, n, None) is not None}
+    for n, default in (("wrench_frame", "auto"), ("time_source", "header")):
+        if getattr(args, n, default) != default:
+            opts[n] = getattr(args, n)
+    return opts
+
+
+def add_input_arguments(parser: argparse.ArgumentParser) -> None:
+    """A demonstration argument ``DEMO`` plus the bag and preprocessing options (for :func:`load_input`)."""
+    parser.add_argument(
+        "demo", metavar="DEMO", help="demonstration: .csv, .npz, ROS 2 bag dir, .mcap or .db3"
+    )
+    add_bag_arguments(parser)
+    g = parser.add_argument_group("preprocessing")
+    g.add_argument(
+        "--force-on",
+        choices=("environment", "tool"),
+        default="environment",
+        help="what the recorded force acts on (default environment; 'tool' negates it)",
+    )
+    g.add_argument("--rate", type=float, metavar="HZ", help="resample to HZ (default: the median rate)")
+    g.add_argument("--keep-bias", action="store_true", help="do not remove the free-space force bias")
+
+
+def load_input(args: argparse.Namespace) -> tuple[Demonstration, Preprocessing]:
+    """Load ``args.demo`` (with the bag options) and preprocess it (with the preprocessing options)."""
+    demo = Demonstration.load(args.demo, **bag_options(args))
+    return preprocess(demo, force_on=args.force_on, rate=args.rate, remove_bias=not args.keep_bias)

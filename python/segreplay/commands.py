@@ -1,0 +1,169 @@
+"""The ``segreplay analyze`` and ``segreplay replay`` subcommands (and the
+figure and metrics writing they share with ``segreplay demo``)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+from .cli_options import add_input_arguments, load_input, output_path
+from .demonstration import Demonstration
+from .errors import DataError
+from .estimation import estimate_impedance
+from .figures import plot_demonstration, plot_replay, plot_stiffness, plot_timeline, spans_of
+from .program import TaskProgram, segment
+from .progress import stage
+from .replay import ReplayTrace, evaluate, replay
+from .scoring import segmentation_scores
+
+__all__ = ["register_analyze", "register_replay", "write_figures", "write_json"]
+
+
+def write_json(path: str | os.PathLike[str], data: Any) -> Path:
+    """Write ``data`` as indented JSON, atomically; returns the path."""
+    text = json.dumps(data, indent=2, allow_nan=False) + "\n"
+    with output_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+    return Path(path)
+
+
+def _read_json(path: str, what: str) -> Any:
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except OSError as e:
+        raise DataError(f"{what}: cannot read {path!r}: {e.strerror}", what) from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        raise DataError(f"{what}: {path!r} is not valid JSON ({e.msg}, line {e.lineno})", what) from None
+
+
+def write_figures(
+    out: Path,
+    demo: Demonstration,
+    program: TaskProgram,
+    trace: ReplayTrace | None = None,
+) -> list[Path]:
+    """The figures of an analysis (and a replay) into ``out``: ``demonstration.png``
+    (Fig. 5), ``stiffness.png`` (Fig. 6), ``timeline.png`` and ``replay.png`` (Fig. 7)."""
+    out.mkdir(parents=True, exist_ok=True)
+    spans = spans_of(program)
+    a = program.analysis
+    est = estimate_impedance(demo, window=a.window, model=a.model)  # type: ignore[arg-type]
+    intervals = [(s[0], s[1]) for s in spans if s[2] == "contact"]
+    paths = [
+        plot_demonstration(demo, out / "demonstration.png", contact_intervals=intervals),
+        plot_stiffness(est, spans, out / "stiffness.png"),
+        plot_timeline(spans, out / "timeline.png", t_range=(float(demo.t[0]), float(demo.t[-1]))),
+    ]
+    if trace is not None:
+        t0 = program.segments[0].t_start
+        shifted = {"t": trace.t + t0, "p": trace.p, "f": trace.f}
+        paths.append(plot_replay(demo, shifted, out / "replay.png"))
+    return paths
+
+
+# ------------------------------------------------------------ analyze
+
+
+def register_analyze(sub: Any) -> None:
+    """``segreplay analyze DEMO -o program.json [--plot DIR] [--truth truth.json]``."""
+    p = sub.add_parser(
+        "analyze",
+        help="turn a demonstration into a task program",
+        description=(
+            "Estimate the environment's impedance along DEMO, find the constrained directions, cut the "
+            "demonstration into free and contact segments and write the task program (JSON). With "
+            "--truth (or ground truth stored with DEMO), also score the segmentation."
+        ),
+    )
+    add_input_arguments(p)
+    p.add_argument("-o", "--output", required=True, metavar="PROGRAM", help="the program to write (.json)")
+    p.add_argument("--plot", metavar="DIR", help="write the figures (PNG) to DIR")
+    p.add_argument("--truth", metavar="JSON", help="ground truth to score the segmentation against")
+    p.add_argument("--window", type=float, default=0.3, help="impedance estimation window, s (default 0.3)")
+    p.add_argument("--model", choices=("K", "KB", "KBM"), default="K", help="impedance model (default K)")
+    p.add_argument("--f-on", type=float, help="contact-on force threshold, N (default: from the data)")
+    p.add_argument("--f-off", type=float, help="contact-off force threshold, N (default: f_on / 2)")
+    p.set_defaults(handler=_analyze)
+
+
+def _analyze(args: argparse.Namespace) -> int:
+    quiet = args.quiet
+    with stage("loading", enabled=not quiet):
+        demo, report = load_input(args)
+    with stage("segmenting", enabled=not quiet):
+        program = segment(
+            demo, window=args.window, model=args.model, f_on=args.f_on, f_off=args.f_off, source=args.demo
+        )
+    truth = _read_json(args.truth, "truth") if args.truth else demo.truth
+    scores = segmentation_scores(program, truth) if truth.get("contact_intervals") is not None else None
+    program.save(args.output)
+    if scores is not None:
+        write_json(Path(args.output).with_name("metrics.json"), {"segmentation": scores})
+    if args.plot:
+        with stage("plotting", enabled=not quiet):
+            write_figures(Path(args.plot), demo, program)
+    kinds = [s.kind for s in program.segments]
+    done = [f"{report.n_out} samples at {report.rate:.0f} Hz"]
+    if report.resampled:
+        done.append(f"resampled from {report.rate_in:.0f} Hz")
+    if report.bias is not None:
+        done.append("bias removed (" + ", ".join(f"{b:+.3f}" for b in report.bias) + ") N")
+    print(f"{args.output}: {len(kinds)} segments ({kinds.count('contact')} contact); " + "; ".join(done))
+    if scores is not None:
+        print(_table({"segmentation": scores}))
+    return 0
+
+
+# ------------------------------------------------------------ replay
+
+
+def register_replay(sub: Any) -> None:
+    """``segreplay replay PROGRAM [--env env.json] [--arm …] [--baseline playback] -o trace.npz``."""
+    p = sub.add_parser(
+        "replay",
+        help="run a task program on the simulated arm",
+        description=(
+            "Replay PROGRAM on the simulated arm (guarded approach, force control along the constrained "
+            "directions, hysteresis lift-off), or play the recorded path back (--baseline playback); "
+            "write the trace (.npz) and, with --metrics, the replay metrics (JSON)."
+        ),
+    )
+    p.add_argument("program", metavar="PROGRAM", help="a task program (.json)")
+    p.add_argument("--env", metavar="JSON", help="the replay environment (default: the table at z = 0)")
+    arms = ("planar2", "spatial3")
+    p.add_argument("--arm", choices=arms, default="planar2", help="the arm (default planar2)")
+    p.add_argument("--baseline", choices=("playback",), help="plain playback of the recorded path instead")
+    p.add_argument("-o", "--output", required=True, metavar="TRACE", help="the trace to write (.npz)")
+    p.add_argument("--metrics", metavar="JSON", help="write the replay metrics here")
+    p.add_argument("--seed", type=int, default=0, help="sensor noise seed (default 0)")
+    p.set_defaults(handler=_replay)
+
+
+def _replay(args: argparse.Namespace) -> int:
+    program = TaskProgram.load(args.program)
+    env = _read_json(args.env, "env") if args.env else None
+    with stage("replaying", enabled=not args.quiet):
+        trace = replay(program, env=env, arm=args.arm, baseline=args.baseline, seed=args.seed)
+    metrics = evaluate(trace, program)
+    trace.save(args.output)
+    if args.metrics:
+        write_json(args.metrics, {"replay": metrics})
+    print(f"{args.output}: {trace.t.size} samples, {trace.end}")
+    print(_table({"replay": metrics}))
+    return 0
+
+
+def _table(sections: dict[str, dict[str, Any]]) -> str:
+    """A two-column summary of metric sections."""
+    rows: list[tuple[str, str]] = []
+    for name, values in sections.items():
+        for k, v in values.items():
+            text = f"{v:.4g}" if isinstance(v, float) else "-" if v is None else str(v)
+            rows.append((f"{name}.{k}", text))
+    width = max(len(r[0]) for r in rows) if rows else 0
+    return "\n".join(f"  {k:<{width}}  {v}" for k, v in rows)
