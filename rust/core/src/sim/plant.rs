@@ -157,12 +157,27 @@ impl Plant {
     /// Advances `dt` under the motor torques `tau_motor` (N·m, held over the
     /// step); fails, changing nothing, on a non-finite torque.
     pub fn step(&mut self, tau_motor: &JointVector) -> Result<()> {
+        self.step_with_external_force(tau_motor, &Vector3::zeros())
+    }
+
+    /// [`step`](Self::step) with an external force `f_tip` (N, base frame,
+    /// held over the step) acting **on the tool** at the tip beside the
+    /// contact force — a person's hand guiding the arm. Allocation-free;
+    /// fails, changing nothing, on a non-finite torque or force.
+    pub fn step_with_external_force(&mut self, tau_motor: &JointVector, f_tip: &Vector3<f64>) -> Result<()> {
         let n = self.arm.n();
         if let Some(i) = (0..n).find(|&i| !tau_motor[i].is_finite()) {
             return Err(CoreError::data(
                 "tau_motor",
                 Some(i),
                 format!("non-finite torque {}", tau_motor[i]),
+            ));
+        }
+        if let Some(i) = (0..3).find(|&i| !f_tip[i].is_finite()) {
+            return Err(CoreError::data(
+                "f_tip",
+                Some(i),
+                format!("non-finite force {}", f_tip[i]),
             ));
         }
         self.tau_m = *tau_motor;
@@ -172,7 +187,7 @@ impl Plant {
             let (q, qd) = (self.rapier.q(), self.rapier.qd());
             let k = self.arm.kinematics(&q);
             let (tip, v) = (k.tip(), k.tip_velocity(&qd));
-            let mut f_tool = Vector3::zeros();
+            let mut f_tool = *f_tip;
             for (state, surface) in self.contacts.iter_mut().zip(&self.config.environment.surfaces) {
                 f_tool += state.update(surface, &tip, &v).on_tool;
             }
