@@ -10,6 +10,7 @@
 //! - [`sensors`]: seeded noise and bias.
 //! - [`plant`]: all of it stepped together at 1 kHz ([`config`] builds it,
 //!   [`readings`] is what it reports).
+//! - [`teacher`]: a simulated person guiding the arm (the default demonstration).
 //!
 //! Conventions are the model's and DESIGN.md's: SI units, base frame z up,
 //! the force sensor reads the force the tool exerts *on the environment*.
@@ -23,6 +24,7 @@ pub mod plant;
 mod rapier_arm;
 pub mod readings;
 pub mod sensors;
+pub mod teacher;
 
 pub use config::PlantConfig;
 pub use contact::{ContactForce, ContactState};

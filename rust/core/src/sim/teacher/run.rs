@@ -1,0 +1,273 @@
+//! The teacher's run: the person guides the back-drivable arm through the
+//! plan at 1 kHz and the sensors record it.
+//!
+//! Each tick the motors deliver the gravity torques `u = g(q)` of the
+//! measured link angles, through negative joint-torque feedback
+//! `τ_m = B B₀⁻¹ u + (I − B B₀⁻¹) τ_j` that hides the rotor inertia and
+//! friction behind `B₀ = inertia_ratio · B` (the execution side's law,
+//! DESIGN.md; `inertia_ratio = 1` switches it off), and the hand's force
+//! ([`hand`](super::hand)) acts on the tool. The demonstration records, per
+//! sample `tᵢ = i dt` (before the step out of it): the tip position plus
+//! white noise of `position_std`, the force sensor (noise `force_std` and
+//! bias), the link encoders and the joint-torque sensors.
+
+use super::hand::Hand;
+use super::layout::Layout;
+use super::plan::Plan;
+use super::scenario::Scenario;
+use super::truth::{intervals, SurfaceTruth, Truth};
+use crate::error::{CoreError, Result};
+use crate::model::JointVector;
+use crate::sim::{Environment, MotorParams, Noise, Plant, PlantConfig, SensorConfig};
+use nalgebra::Vector3;
+
+/// The sensors' imperfections in a demonstration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DemoNoise {
+    /// Force sensor noise, N (σ per axis; default 0.05).
+    pub force_std: f64,
+    /// Tip position noise, m (σ per axis; default 2e-6).
+    pub position_std: f64,
+    /// Force sensor bias (base frame), N (default 0).
+    pub force_bias: Vector3<f64>,
+    /// Encoder noise, rad (default 0).
+    pub angle_std: f64,
+    /// Joint-torque sensor noise, N·m (default 0).
+    pub torque_std: f64,
+}
+
+impl Default for DemoNoise {
+    fn default() -> Self {
+        DemoNoise {
+            force_std: 0.05,
+            position_std: 2e-6,
+            force_bias: Vector3::zeros(),
+            angle_std: 0.0,
+            torque_std: 0.0,
+        }
+    }
+}
+
+/// What a teacher run is built from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TeacherConfig {
+    /// The scene.
+    pub scenario: Scenario,
+    /// Varies the person's pace, strokes, wobble and push; the run is the
+    /// same bit for bit for a seed.
+    pub seed: u64,
+    /// The surfaces (default: the scenario's); the person presses into the first
+    /// [`Scenario::pressed_surfaces`] of them wherever they are placed.
+    pub environment: Environment,
+    /// Sensor noise and bias.
+    pub noise: DemoNoise,
+    /// One motor per joint (default [`MotorParams::default`]: flexible, no friction).
+    pub motors: Vec<MotorParams>,
+    /// `B₀/B` of the joint-torque feedback, in (0, 1] (default 1/3; 1 = off).
+    pub inertia_ratio: f64,
+    /// The hand.
+    pub hand: Hand,
+}
+
+impl TeacherConfig {
+    /// The defaults for `scenario` and `seed`.
+    pub fn new(scenario: Scenario, seed: u64) -> TeacherConfig {
+        TeacherConfig {
+            scenario,
+            seed,
+            environment: scenario.environment(),
+            noise: DemoNoise::default(),
+            motors: vec![MotorParams::default(); scenario.arm().n()],
+            inertia_ratio: 1.0 / 3.0,
+            hand: Hand::default(),
+        }
+    }
+}
+
+/// A simulated demonstration: the recorded arrays (row-major, one row per
+/// sample), the true forces behind them and the [`Truth`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct TeacherRun {
+    /// Sample times `i · 1 ms`, s.
+    pub t: Vec<f64>,
+    /// Recorded tip positions (true plus noise), m.
+    pub p: Vec<[f64; 3]>,
+    /// Recorded force on the environment (noise, bias), N.
+    pub f: Vec<[f64; 3]>,
+    /// Joints per row of `q` and `tau`.
+    pub n_joints: usize,
+    /// Link encoder angles, rad (N × n).
+    pub q: Vec<f64>,
+    /// Joint-torque sensor readings, N·m (N × n).
+    pub tau: Vec<f64>,
+    /// True force on the environment, N.
+    pub force_true: Vec<[f64; 3]>,
+    /// The hand's force on the tool, N.
+    pub hand_force: Vec<[f64; 3]>,
+    /// Surfaces per row of `normal_force` and `penetration`.
+    pub n_surfaces: usize,
+    /// True normal force per surface, N (N × S).
+    pub normal_force: Vec<f64>,
+    /// Penetration per surface, m (N × S).
+    pub penetration: Vec<f64>,
+    /// The ground truth.
+    pub truth: Truth,
+}
+
+fn check(field: &str, v: f64, ok: bool, reason: &str) -> Result<()> {
+    if v.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(CoreError::data(field, None, format!("{reason}, got {v}")))
+    }
+}
+
+impl TeacherConfig {
+    /// Checks the parameters the plant does not check itself.
+    pub fn validate(&self) -> Result<()> {
+        let n = &self.noise;
+        for (name, v) in [
+            ("noise.force_std", n.force_std),
+            ("noise.position_std", n.position_std),
+            ("noise.angle_std", n.angle_std),
+            ("noise.torque_std", n.torque_std),
+        ] {
+            check(name, v, v >= 0.0, "must be finite and ≥ 0")?;
+        }
+        if !n.force_bias.iter().all(|v| v.is_finite()) {
+            return Err(CoreError::data("noise.force_bias", None, "must be finite"));
+        }
+        let r = self.inertia_ratio;
+        check("inertia_ratio", r, r > 0.0 && r <= 1.0, "must lie in (0, 1]")?;
+        let h = &self.hand;
+        check(
+            "hand.stiffness",
+            h.stiffness,
+            h.stiffness > 0.0,
+            "must be finite and > 0",
+        )?;
+        check("hand.damping", h.damping, h.damping >= 0.0, "must be finite and ≥ 0")?;
+        check(
+            "hand.push_damping",
+            h.push_damping,
+            h.push_damping > 0.0,
+            "must be finite and > 0",
+        )
+    }
+}
+
+/// Runs the teacher (see the module docs); fails with a [`CoreError::Data`]
+/// naming the field for invalid parameters or a scene the person cannot reach.
+pub fn run_teacher(config: &TeacherConfig) -> Result<TeacherRun> {
+    config.validate()?;
+    let arm = config.scenario.arm();
+    let (n, surfaces) = (arm.n(), &config.environment.surfaces);
+    config.environment.validate()?;
+    let layout = Layout::new(config.scenario, &arm, surfaces)?;
+    let mut seeds = Noise::new(config.seed);
+    let mut next_seed = || seeds.uniform().to_bits();
+    let (plan_seed, sensor_seed, position_seed) = (next_seed(), next_seed(), next_seed());
+    let plan = Plan::draw(layout, &mut Noise::new(plan_seed), config.hand.push_damping);
+    for (point, what) in plan
+        .waypoints()
+        .iter()
+        .zip(["wipe start", "wipe's far end", "hover point", "lift point"])
+    {
+        layout.check_reach(point, what)?;
+    }
+    let sensors = SensorConfig {
+        force_noise: config.noise.force_std,
+        force_bias: config.noise.force_bias,
+        angle_noise: config.noise.angle_std,
+        torque_noise: config.noise.torque_std,
+        seed: sensor_seed,
+    };
+    let plant_config = PlantConfig {
+        motors: config.motors.clone(),
+        environment: config.environment.clone(),
+        sensors,
+        ..PlantConfig::new(n)
+    };
+    let dt = plant_config.dt;
+    let mut plant = Plant::new(arm.clone(), plant_config)?;
+    plant.reset(&layout.rest_q, &JointVector::zeros())?;
+    let mut gain = JointVector::zeros(); // B/B₀ − 1 per flexible joint
+    for (g, m) in gain.iter_mut().zip(&config.motors) {
+        *g = if m.rigid { 0.0 } else { 1.0 / config.inertia_ratio - 1.0 };
+    }
+    let samples = (plan.duration() / dt).round() as usize + 1;
+    let s_count = surfaces.len();
+    let mut run = TeacherRun {
+        t: Vec::with_capacity(samples),
+        p: Vec::with_capacity(samples),
+        f: Vec::with_capacity(samples),
+        n_joints: n,
+        q: Vec::with_capacity(samples * n),
+        tau: Vec::with_capacity(samples * n),
+        force_true: Vec::with_capacity(samples),
+        hand_force: Vec::with_capacity(samples),
+        n_surfaces: s_count,
+        normal_force: Vec::with_capacity(samples * s_count),
+        penetration: Vec::with_capacity(samples * s_count),
+        truth: Truth {
+            scenario: config.scenario,
+            seed: config.seed,
+            dt,
+            contact_intervals: Vec::new(),
+            surfaces: Vec::new(),
+            phases: plan.phases().to_vec(),
+        },
+    };
+    let mut position_noise = Noise::new(position_seed);
+    let pressed = layout.count;
+    for i in 0..samples {
+        let t = i as f64 * dt;
+        let r = *plant.readings();
+        let target = plan.sample(t);
+        let mut gaps = [0.0; 2];
+        for (g, n) in gaps.iter_mut().zip(&layout.normals[..pressed]) {
+            *g = n.dot(&(r.tip - layout.start));
+        }
+        let f_hand = config.hand.force(
+            &target,
+            &layout.normals[..pressed],
+            &layout.basis[..pressed],
+            &gaps[..pressed],
+            &r.tip,
+            &r.tip_velocity,
+        );
+        let sigma = config.noise.position_std;
+        let p = r.tip.map(|x| x + position_noise.scaled(sigma));
+        run.t.push(t);
+        run.p.push([p.x, p.y, p.z]);
+        run.f.push([r.force.x, r.force.y, r.force.z]);
+        run.q.extend_from_slice(&r.q.as_slice()[..n]);
+        run.tau.extend_from_slice(&r.tau_j.as_slice()[..n]);
+        run.force_true.push([r.force_true.x, r.force_true.y, r.force_true.z]);
+        run.hand_force.push([f_hand.x, f_hand.y, f_hand.z]);
+        for s in 0..s_count {
+            let c = plant.contact_force(s).unwrap_or_default();
+            run.normal_force.push(c.normal);
+            run.penetration.push(c.penetration);
+        }
+        if i + 1 == samples {
+            break;
+        }
+        let u = arm.gravity_torques(&arm.kinematics(&r.q));
+        let tau_m = u + (u - r.tau_j).component_mul(&gain);
+        plant.step_with_external_force(&tau_m, &f_hand)?;
+    }
+    let pen = &run.penetration;
+    run.truth.contact_intervals = intervals(
+        &run.t,
+        (0..samples).map(|i| (0..s_count).any(|s| pen[i * s_count + s] > 0.0)),
+    );
+    run.truth.surfaces = (0..s_count)
+        .map(|s| SurfaceTruth {
+            surface: surfaces[s],
+            pressed: s < pressed,
+            contact_intervals: intervals(&run.t, (0..samples).map(|i| pen[i * s_count + s] > 0.0)),
+        })
+        .collect();
+    Ok(run)
+}
