@@ -22,6 +22,7 @@ from .estimation import (
     rolling_wls_diagnostics,
 )
 from .linalg import svd3
+from .teacher import TeacherRun, simulate_demonstration, simulate_teacher
 
 __version__: str = _core.__version__
 
@@ -30,10 +31,13 @@ __all__ = [
     "Demonstration",
     "ImpedanceEstimate",
     "SegreplayError",
+    "TeacherRun",
     "WlsDiagnostics",
     "__version__",
     "estimate_impedance",
     "rolling_wls",
     "rolling_wls_diagnostics",
+    "simulate_demonstration",
+    "simulate_teacher",
     "svd3",
 ]

@@ -26,3 +26,15 @@ def estimate_impedance(
     derivative_order: int,
     position_noise: float | None,
 ) -> dict[str, Any]: ...
+def teacher_surfaces(scenario: str) -> list[dict[str, Any]]: ...
+def simulate_teacher(
+    scenario: str,
+    seed: int,
+    surfaces: list[tuple[list[float], list[float], float, float, float]] | None,
+    force_std: float,
+    position_std: float,
+    force_bias: list[float],
+    angle_std: float,
+    torque_std: float,
+    inertia_ratio: float,
+) -> dict[str, Any]: ...

@@ -1,6 +1,6 @@
 //! `segreplay._core`: the thin pyo3 layer over the `segreplay` core crate.
 //!
-//! One file per concept (`linalg`, `estimation`); every array and error
+//! One file per concept (`linalg`, `estimation`, `teacher`); every array and error
 //! conversion lives in [`conv`]. Each entry point checks its input there,
 //! releases the GIL for the numerics and returns NumPy arrays. The public,
 //! typed API is the Python package `segreplay`, which wraps these.
@@ -8,6 +8,7 @@
 mod conv;
 mod estimation;
 mod linalg;
+mod teacher;
 
 use pyo3::prelude::*;
 
@@ -17,5 +18,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     linalg::register(m)?;
     estimation::register(m)?;
+    teacher::register(m)?;
     Ok(())
 }
