@@ -25,6 +25,7 @@ from .linalg import svd3
 from .preprocess import Preprocessing, preprocess
 from .program import SegmentationAnalysis, TaskProgram, segment
 from .replay import ReplayTrace, evaluate, replay
+from .teacher import TeacherRun, simulate_demonstration, simulate_teacher
 
 __version__: str = _core.__version__
 
@@ -37,6 +38,7 @@ __all__ = [
     "SegmentationAnalysis",
     "SegreplayError",
     "TaskProgram",
+    "TeacherRun",
     "WlsDiagnostics",
     "__version__",
     "datasets",
@@ -47,5 +49,7 @@ __all__ = [
     "rolling_wls",
     "rolling_wls_diagnostics",
     "segment",
+    "simulate_demonstration",
+    "simulate_teacher",
     "svd3",
 ]

@@ -1,6 +1,6 @@
 //! `segreplay._core`: the thin pyo3 layer over the `segreplay` core crate.
 //!
-//! One file per concept (`linalg`, `estimation`); every array and error
+//! One file per concept (`linalg`, `estimation`, `teacher`); every array and error
 //! conversion lives in [`conv`]. Each entry point checks its input there,
 //! releases the GIL for the numerics and returns NumPy arrays. The public,
 //! typed API is the Python package `segreplay`, which wraps these.
@@ -10,6 +10,7 @@ mod estimation;
 mod linalg;
 mod program;
 mod replay;
+mod teacher;
 
 use pyo3::prelude::*;
 
@@ -21,5 +22,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     estimation::register(m)?;
     program::register(m)?;
     replay::register(m)?;
+    teacher::register(m)?;
     Ok(())
 }
