@@ -9,8 +9,78 @@ use segreplay::program::SegmentConfig;
 #[test]
 #[ignore]
 fn report() {
-    for (name, cfg) in cases() {
-        for seed in 0..10 {
+    let mut all = cases();
+    let plane = |f: &dyn Fn(&mut segreplay::datasets::Plane)| {
+        let mut p = segreplay::datasets::Plane::new([0.45, 0.0, 0.12], [0.0, 0.0, 1.0]);
+        f(&mut p);
+        vec![p]
+    };
+    all.extend([
+        (
+            "mu=1",
+            ContactTaskConfig {
+                surfaces: plane(&|p| p.friction = 1.0),
+                ..Default::default()
+            },
+        ),
+        (
+            "k=2e3",
+            ContactTaskConfig {
+                surfaces: plane(&|p| p.stiffness = 2e3),
+                ..Default::default()
+            },
+        ),
+        (
+            "k=1e5",
+            ContactTaskConfig {
+                surfaces: plane(&|p| p.stiffness = 1e5),
+                ..Default::default()
+            },
+        ),
+        (
+            "noise4x",
+            ContactTaskConfig {
+                force_noise: 0.2,
+                position_noise: 8e-6,
+                ..Default::default()
+            },
+        ),
+        (
+            "bias2N",
+            ContactTaskConfig {
+                force_bias: [1.5, -1.0, 2.0],
+                ..Default::default()
+            },
+        ),
+        (
+            "light",
+            ContactTaskConfig {
+                force_range: [1.0, 3.0],
+                ..Default::default()
+            },
+        ),
+        (
+            "50Hz",
+            ContactTaskConfig {
+                rate: 50.0,
+                ..Default::default()
+            },
+        ),
+        (
+            "slow",
+            ContactTaskConfig {
+                stroke_time: 3.0,
+                strokes: 2,
+                ..Default::default()
+            },
+        ),
+    ]);
+    let only = std::env::var("CASES").unwrap_or_default();
+    for (name, cfg) in all
+        .into_iter()
+        .filter(|c| only.is_empty() || only.split(',').any(|o| o == c.0))
+    {
+        for seed in 0..seeds() {
             let cfg = ContactTaskConfig { seed, ..cfg.clone() };
             let (demo, prog) = run(&cfg, &SegmentConfig::default());
             let s = score(&cfg, &demo, &prog);
@@ -25,4 +95,8 @@ fn report() {
             );
         }
     }
+}
+
+fn seeds() -> u64 {
+    std::env::var("SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(10)
 }

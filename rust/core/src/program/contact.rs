@@ -39,10 +39,13 @@ pub fn force_stats(f: &[[f64; 3]], free: &[bool]) -> ForceStats {
     // White noise: the first difference has variance 2σ²; MAD/0.6745 ≈ σ.
     let axis_noise: Vec<f64> = (0..3)
         .map(|a| {
+            // Exact zeros are a sensor holding its value (slower than the
+            // position stream), not noise-free samples: they are skipped.
             median_of(
                 (1..f.len())
                     .filter(|&i| free[i] && free[i - 1])
-                    .map(|i| (f[i][a] - f[i - 1][a]).abs()),
+                    .map(|i| (f[i][a] - f[i - 1][a]).abs())
+                    .filter(|&d| d > 0.0),
             ) / 0.6745
                 / 2f64.sqrt()
         })

@@ -18,6 +18,7 @@ use super::contact::{
     force_stats, free_mask, hysteresis_intervals, magnitude, quantile, quiet_samples, refine_boundaries,
 };
 use super::path::{decimate_force, decimate_path, tangential};
+use super::reversal::{is_reversal, velocity};
 use super::types::{AnalysisParams, ContactData, ExitCondition, Segment, SegmentKind, Source, TaskProgram};
 use crate::error::Result;
 use crate::estimation::impedance::{estimate_impedance, Model};
@@ -28,6 +29,13 @@ fn rows(x: &[f64]) -> Vec<[f64; 3]> {
 
 fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Unit direction of the mean of `f − bias`.
+fn mean_direction(f: &[[f64; 3]], bias: &[f64; 3]) -> [f64; 3] {
+    let m: [f64; 3] = std::array::from_fn(|a| f.iter().map(|x| x[a] - bias[a]).sum::<f64>());
+    let n = dot(&m, &m).sqrt().max(f64::MIN_POSITIVE);
+    m.map(|x| x / n)
 }
 
 /// Segments a demonstration into a [`TaskProgram`] (see the module docs).
@@ -101,14 +109,26 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
     let min_run = ((cfg.min_segment / dt).round() as usize).max(1);
     let ratio = cfg.constrained_ratio;
 
+    let half_v = ((0.01 / dt).round() as usize).max(1);
+    let vel = velocity(&p3, dt, half_v);
+    // Sliding faster than this counts (2 mm/s, or 10 velocity-noise σ).
+    let sigma_p = est.noise_std.iter().fold(0.0f64, |m, &x| m.max(x));
+    let v_min = (2e-3f64).max(10.0 * sigma_p / (half_v as f64 * dt * 2f64.sqrt()));
     let mut segments: Vec<Segment> = Vec::new();
     let mut prev = 0usize;
     for &(a, b) in &contacts {
         let idx = inside(a, b);
         let s_ref = s_ref_of(&idx);
+        // Sliding reversals (friction flips) are left unlabelled.
+        let u = mean_direction(&f3[a..=b], &stats.bias);
         let labels: Vec<Option<usize>> = idx
             .iter()
-            .map(|&i| svds[i].map(|x: WindowSvd| count(&x, ratio, s_ref)).filter(|&c| c > 0))
+            .map(|&i| {
+                if is_reversal(&vel, i, w, &u, v_min) {
+                    return None;
+                }
+                svds[i].map(|x: WindowSvd| count(&x, ratio, s_ref)).filter(|&c| c > 0)
+            })
             .collect();
         let runs = stable_runs(&labels, min_run.min(idx.len().max(1)));
         // Sub-segments: boundaries half-way between consecutive runs.
