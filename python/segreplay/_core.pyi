@@ -63,4 +63,5 @@ def synthetic_contact_task(
     stick_velocity: float,
     approach_height: float,
     contacts: int,
+    slide_into_second: bool,
 ) -> dict[str, Any]: ...

@@ -372,7 +372,7 @@ def contact_surfaces(scenario: str = "table", tilt_deg: float = 10.0) -> list[di
 
     ``"table"``: horizontal at z = 0.12 m; ``"tilted"``: the same tilted by
     ``tilt_deg`` about y; ``"wall"``: vertical at x = 0.6 m facing −x;
-    ``"edge"``: the table and a wall (1e4 N/m) meeting at x = 0.6 m.
+    ``"edge"``, ``"table_to_edge"``: the table and a wall (1e4 N/m) meeting at x = 0.6 m.
     """
     if scenario == "table":
         return [_plane((0.45, 0.0, 0.12), (0.0, 0.0, 1.0))]
@@ -381,9 +381,11 @@ def contact_surfaces(scenario: str = "table", tilt_deg: float = 10.0) -> list[di
         return [_plane((0.45, 0.0, 0.12), (-np.sin(r), 0.0, np.cos(r)))]
     if scenario == "wall":
         return [_plane((0.6, 0.0, 0.3), (-1.0, 0.0, 0.0))]
-    if scenario == "edge":
+    if scenario in ("edge", "table_to_edge"):
         return [_plane((0.45, 0.0, 0.12), (0.0, 0.0, 1.0)), _plane((0.6, 0.0, 0.12), (-1.0, 0.0, 0.0), 1e4)]
-    raise DataError(f"scenario: expected table, tilted, wall or edge, got {scenario!r}", "scenario")
+    raise DataError(
+        f"scenario: expected table, tilted, wall, edge or table_to_edge, got {scenario!r}", "scenario"
+    )
 
 
 def synthetic_contact_task(
@@ -404,6 +406,7 @@ def synthetic_contact_task(
     stick_velocity: float = 1e-3,
     approach_height: float = 0.08,
     contacts: int = 1,
+    slide_into_second: bool | None = None,
 ) -> Demonstration:
     """An analytic wiping demonstration with known contact, normal and stiffness.
 
@@ -432,6 +435,11 @@ def synthetic_contact_task(
         Constant force-sensor bias, N.
     lateral_amplitude : float, optional
         Sideways wobble, m (default 2 mm on one plane, 0.1 mm in an edge).
+    slide_into_second : bool, optional
+        With two surfaces: press on the first only, slide into the second
+        after one stroke, wipe along the edge, slide back out one stroke
+        before the end (default for ``scenario="table_to_edge"``); otherwise
+        the tool is pushed into the edge along the bisector throughout.
 
     Returns
     -------
@@ -439,7 +447,7 @@ def synthetic_contact_task(
         With ``truth``: ``contact_intervals`` (s, first and last sample with
         penetration > 0, inclusive), ``surface_normal``, ``surface_point``,
         ``stiffness`` (of the first surface), ``surfaces`` (all of them),
-        ``force_bias``, ``scenario``.
+        ``edge_intervals`` (s, both surfaces penetrated), ``force_bias``, ``scenario``.
     """
     from .demonstration import Demonstration
 
@@ -475,6 +483,7 @@ def synthetic_contact_task(
         _positive(stick_velocity, "stick_velocity"),
         _positive(approach_height, "approach_height"),
         int(contacts),
+        bool(scenario == "table_to_edge" if slide_into_second is None else slide_into_second),
     )
     truth = {
         "scenario": scenario if surfaces is None else "custom",
@@ -491,5 +500,6 @@ def synthetic_contact_task(
             for i in range(len(surf))
         ],
         "force_bias": bias.tolist(),
+        "edge_intervals": d["edge_intervals"],
     }
     return Demonstration(t=d["t"], p=d["p"], f=d["f"], truth=truth)

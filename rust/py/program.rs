@@ -76,7 +76,7 @@ fn segment<'py>(
 
 /// The analytic wiping demonstration: a dict of arrays and truth.
 #[pyfunction]
-#[pyo3(signature = (points, normals, stiffness, damping, friction, rate, seed, force_noise, position_noise, force_bias, force_range, strokes, stroke_length, stroke_time, lateral_amplitude, stick_velocity, approach_height, contacts))]
+#[pyo3(signature = (points, normals, stiffness, damping, friction, rate, seed, force_noise, position_noise, force_bias, force_range, strokes, stroke_length, stroke_time, lateral_amplitude, stick_velocity, approach_height, contacts, slide_into_second))]
 #[allow(clippy::too_many_arguments)]
 fn synthetic_contact_task<'py>(
     py: Python<'py>,
@@ -98,6 +98,7 @@ fn synthetic_contact_task<'py>(
     stick_velocity: f64,
     approach_height: f64,
     contacts: usize,
+    slide_into_second: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let pts = f64_array(py, points, "points")?;
     check_shape(py, &pts, "points", &[None, Some(3)], "(S,3)")?;
@@ -136,6 +137,7 @@ fn synthetic_contact_task<'py>(
         stick_velocity,
         approach_height,
         contacts,
+        slide_into_second,
     };
     let demo = py.detach(|| contact_task(&cfg));
     let n = demo.t.len();
@@ -151,6 +153,11 @@ fn synthetic_contact_task<'py>(
         iv.append(vec![a, b])?;
     }
     out.set_item("contact_intervals", iv)?;
+    let ev = PyList::empty(py);
+    for [a, b] in demo.edge_intervals {
+        ev.append(vec![a, b])?;
+    }
+    out.set_item("edge_intervals", ev)?;
     Ok(out)
 }
 

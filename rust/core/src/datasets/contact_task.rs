@@ -15,6 +15,7 @@
 //! the analytic path.
 
 use super::rng::SplitMix64;
+use super::wipe_path::{Phase, Plan, Slide};
 use std::f64::consts::PI;
 
 /// A compliant plane.
@@ -76,6 +77,11 @@ pub struct ContactTaskConfig {
     pub approach_height: f64,
     /// Number of separate contacts (touch, wipe, lift).
     pub contacts: usize,
+    /// With two surfaces: press on the first only, slide into the second
+    /// after one stroke, wipe along their edge, slide back out one stroke
+    /// before the end (needs `strokes ≥ 4`). Otherwise the tool is pushed
+    /// into the edge along the bisector throughout.
+    pub slide_into_second: bool,
 }
 
 impl Default for ContactTaskConfig {
@@ -96,6 +102,7 @@ impl Default for ContactTaskConfig {
             stick_velocity: 1e-3,
             approach_height: 0.08,
             contacts: 1,
+            slide_into_second: false,
         }
     }
 }
@@ -119,6 +126,8 @@ pub struct ContactTask {
     pub contact_samples: Vec<(usize, usize)>,
     /// The same as times, s.
     pub contact_intervals: Vec<[f64; 2]>,
+    /// Intervals (s, inclusive) in which two surfaces are penetrated at once.
+    pub edge_intervals: Vec<[f64; 2]>,
 }
 
 fn unit(v: [f64; 3]) -> [f64; 3] {
@@ -135,93 +144,12 @@ fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
         a[0] * b[1] - a[1] * b[0],
     ]
 }
-fn min_jerk(x: f64) -> f64 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * x * (10.0 - 15.0 * x + 6.0 * x * x)
-}
-fn smoothstep(x: f64) -> f64 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * (3.0 - 2.0 * x)
-}
-
-/// One phase of the path in task coordinates `(u along the stroke, h above the contact)`.
-enum Phase {
-    Move {
-        t0: f64,
-        dur: f64,
-        from: [f64; 2],
-        to: [f64; 2],
-    },
-    Wipe {
-        t0: f64,
-        dur: f64,
-        u0: f64,
-    },
-}
-
-struct Plan {
-    start: [f64; 2],
-    phases: Vec<Phase>,
-    end: f64,
-    k_eff: f64,
-    f_start: f64,
-    amp: [f64; 3],
-    freq: [f64; 3],
-    phase: [f64; 4],
-    stroke_length: f64,
-    stroke_time: f64,
-    strokes: f64,
-}
-
-impl Plan {
-    fn force(&self, tau: f64, dur: f64) -> f64 {
-        let ramp = smoothstep(tau / 0.5) * smoothstep((dur - tau) / 0.5);
-        let wave = self.amp[1] * (2.0 * PI * self.freq[0] * tau + self.phase[0]).sin()
-            + self.amp[2] * (2.0 * PI * self.freq[1] * tau + self.phase[1]).sin();
-        self.f_start + ramp * (self.amp[0] + wave)
-    }
-
-    /// `(u, h)` at time `t`.
-    fn at(&self, t: f64) -> [f64; 2] {
-        let mut last = self.start;
-        for ph in &self.phases {
-            match *ph {
-                Phase::Move { t0, dur, from, to } => {
-                    if t < t0 {
-                        return last;
-                    }
-                    let s = min_jerk((t - t0) / dur);
-                    last = [from[0] + s * (to[0] - from[0]), from[1] + s * (to[1] - from[1])];
-                    if t <= t0 + dur {
-                        return last;
-                    }
-                }
-                Phase::Wipe { t0, dur, u0 } => {
-                    if t < t0 {
-                        return last;
-                    }
-                    let tau = (t - t0).min(dur);
-                    let s = ((tau - 0.3) / self.stroke_time).clamp(0.0, self.strokes);
-                    last = [
-                        u0 + 0.5 * self.stroke_length * (1.0 - (PI * s).cos()),
-                        -self.force(tau, dur) / self.k_eff,
-                    ];
-                    if t <= t0 + dur {
-                        return last;
-                    }
-                }
-            }
-        }
-        last
-    }
-}
-
 /// Generates the demonstration (see the module docs). Deterministic for `cfg.seed`.
 pub fn contact_task(cfg: &ContactTaskConfig) -> ContactTask {
     let s = &cfg.surfaces;
     let n0 = s[0].normal;
     // Contact frame: origin o on all surfaces, approach direction d, stroke w, lateral l.
-    let (o, d, w) = if s.len() >= 2 {
+    let (o, d, w, l) = if s.len() >= 2 {
         let (n1, n2) = (s[0].normal, s[1].normal);
         let c = dot(&n1, &n2);
         let r1 = 0.0;
@@ -229,7 +157,15 @@ pub fn contact_task(cfg: &ContactTaskConfig) -> ContactTask {
         let det = 1.0 - c * c;
         let (al, be) = ((r1 - c * r2) / det, (r2 - c * r1) / det);
         let o: [f64; 3] = std::array::from_fn(|a| s[0].point[a] + al * n1[a] + be * n2[a]);
-        (o, unit(std::array::from_fn(|a| n1[a] + n2[a])), unit(cross(&n1, &n2)))
+        if cfg.slide_into_second {
+            // Press on the first surface; lateral = into the second one.
+            let l = unit(std::array::from_fn(|a| -(n2[a] - c * n1[a])));
+            (o, n1, unit(cross(&l, &n1)), l)
+        } else {
+            let d = unit(std::array::from_fn(|a| n1[a] + n2[a]));
+            let w = unit(cross(&n1, &n2));
+            (o, d, w, unit(cross(&d, &w)))
+        }
     } else {
         let e = if n0[0].abs() <= n0[2].abs() {
             [1.0, 0.0, 0.0]
@@ -237,10 +173,11 @@ pub fn contact_task(cfg: &ContactTaskConfig) -> ContactTask {
             [0.0, 0.0, 1.0]
         };
         let w = unit(std::array::from_fn(|a| e[a] - dot(&e, &n0) * n0[a]));
-        (s[0].point, n0, w)
+        (s[0].point, n0, w, unit(cross(&n0, &w)))
     };
-    let l = unit(cross(&d, &w));
-    let k_eff: f64 = s.iter().map(|p| p.stiffness * dot(&d, &p.normal).powi(2)).sum();
+    let slide = cfg.slide_into_second && s.len() >= 2;
+    let pressed = if slide { &s[..1] } else { &s[..] };
+    let k_eff: f64 = pressed.iter().map(|p| p.stiffness * dot(&d, &p.normal).powi(2)).sum();
     let mut rng = SplitMix64::new(cfg.seed);
     let [lo, hi] = cfg.force_range;
     let span = hi - lo;
@@ -258,6 +195,11 @@ pub fn contact_task(cfg: &ContactTaskConfig) -> ContactTask {
         stroke_length: cfg.stroke_length,
         stroke_time: cfg.stroke_time,
         strokes: cfg.strokes as f64,
+        slide: slide.then(|| Slide {
+            gap: 0.03,
+            force: f_start,
+            stiffness: s[1].stiffness,
+        }),
     };
     let (h_top, h_press) = (cfg.approach_height, -f_start / k_eff);
     let mut t0 = 0.5;
@@ -295,9 +237,9 @@ pub fn contact_task(cfg: &ContactTaskConfig) -> ContactTask {
     let amp = cfg.lateral_amplitude.unwrap_or(if s.len() >= 2 { 1e-4 } else { 2e-3 });
     let (fl1, fl2) = (1.1 + 0.4 * rng.uniform(), 0.35 + 0.1 * rng.uniform());
     let pos = |t: f64| -> [f64; 3] {
-        let [u, h] = plan.at(t);
+        let [u, h, side] = plan.at(t);
         let lat = amp * ((2.0 * PI * fl1 * t + plan.phase[2]).sin() + 0.5 * (2.0 * PI * fl2 * t + plan.phase[3]).sin());
-        std::array::from_fn(|a| o[a] + u * w[a] + h * d[a] + lat * l[a])
+        std::array::from_fn(|a| o[a] + u * w[a] + h * d[a] + (side + lat) * l[a])
     };
     let n = (plan.end * cfg.rate).round() as usize + 1;
     let mut out = ContactTask {
@@ -309,7 +251,9 @@ pub fn contact_task(cfg: &ContactTaskConfig) -> ContactTask {
         penetration: Vec::with_capacity(n),
         contact_samples: Vec::new(),
         contact_intervals: Vec::new(),
+        edge_intervals: Vec::new(),
     };
+    let mut in_both = Vec::with_capacity(n);
     let eps = 1e-7;
     for i in 0..n {
         let t = i as f64 / cfg.rate;
@@ -318,12 +262,14 @@ pub fn contact_task(cfg: &ContactTaskConfig) -> ContactTask {
         let v: [f64; 3] = std::array::from_fn(|a| (xp[a] - xm[a]) / (2.0 * eps));
         let mut f = [0.0; 3];
         let mut pen = f64::NEG_INFINITY;
+        let mut touching = 0;
         for pl in s {
             let delta = dot(&std::array::from_fn(|a| pl.point[a] - x[a]), &pl.normal);
             pen = pen.max(delta);
             if delta <= 0.0 {
                 continue;
             }
+            touching += 1;
             let vn = dot(&v, &pl.normal);
             let force = (pl.stiffness * delta - pl.damping * vn).max(0.0);
             let vt: [f64; 3] = std::array::from_fn(|a| v[a] - vn * pl.normal[a]);
@@ -336,23 +282,32 @@ pub fn contact_task(cfg: &ContactTaskConfig) -> ContactTask {
         out.p_true.push(x);
         out.f_true.push(f);
         out.penetration.push(pen);
+        in_both.push(touching >= 2);
         out.p.push(x.map(|xa| xa + cfg.position_noise * rng.normal()));
         out.f.push(std::array::from_fn(|a| {
             f[a] + cfg.force_bias[a] + cfg.force_noise * rng.normal()
         }));
     }
-    let mut start_i = None;
-    for i in 0..=n {
-        let inside = i < n && out.penetration[i] > 0.0;
-        match (start_i, inside) {
-            (None, true) => start_i = Some(i),
-            (Some(a), false) => {
-                out.contact_samples.push((a, i - 1));
-                out.contact_intervals.push([out.t[a], out.t[i - 1]]);
-                start_i = None;
+    let runs = |mask: &dyn Fn(usize) -> bool| -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        let mut start_i = None;
+        for i in 0..=n {
+            match (start_i, i < n && mask(i)) {
+                (None, true) => start_i = Some(i),
+                (Some(a), false) => {
+                    out.push((a, i - 1));
+                    start_i = None;
+                }
+                _ => {}
             }
-            _ => {}
         }
-    }
+        out
+    };
+    out.contact_samples = runs(&|i| out.penetration[i] > 0.0);
+    out.contact_intervals = out.contact_samples.iter().map(|&(a, b)| [out.t[a], out.t[b]]).collect();
+    out.edge_intervals = runs(&|i| in_both[i])
+        .iter()
+        .map(|&(a, b)| [out.t[a], out.t[b]])
+        .collect();
     out
 }

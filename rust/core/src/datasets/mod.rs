@@ -4,5 +4,6 @@
 
 pub mod contact_task;
 pub mod rng;
+mod wipe_path;
 
 pub use contact_task::{contact_task, ContactTask, ContactTaskConfig, Plane};

@@ -2,6 +2,7 @@
 //! ([`segment`]) and the program types the executor replays
 //! (DESIGN.md § Segmentation, § Task program).
 
+pub mod build;
 pub mod config;
 pub mod constraints;
 pub mod contact;

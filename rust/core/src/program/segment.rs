@@ -12,14 +12,14 @@
 //! 4. Per segment the directions are aggregated over its cleanest windows
 //!    ([`aggregate`]); the normal's sign comes from the mean contact force.
 
+use super::build::{contact_segment, free_segment, refine_internal, set_exits, RefineCtx};
 use super::config::{Analysis, SegmentConfig};
-use super::constraints::{aggregate, count, stable_runs, window_svds, WindowSvd};
+use super::constraints::{aggregate, count, stable_runs, window_svds, Constraint, WindowSvd};
 use super::contact::{
     force_stats, free_mask, hysteresis_intervals, magnitude, quantile, quiet_samples, refine_boundaries,
 };
-use super::path::{decimate_force, decimate_path, tangential};
 use super::reversal::{is_reversal, velocity};
-use super::types::{AnalysisParams, ContactData, ExitCondition, Segment, SegmentKind, Source, TaskProgram};
+use super::types::{AnalysisParams, Segment, Source, TaskProgram};
 use crate::error::Result;
 use crate::estimation::impedance::{estimate_impedance, Model};
 
@@ -152,19 +152,46 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
         if a > prev {
             segments.push(free_segment(t, &p3, prev, a, step));
         }
-        for (start, end, c, used) in subs {
-            segments.push(contact_segment(
-                t,
-                &p3,
-                &f3,
-                &est.k,
-                &svds,
-                &stats.bias,
-                (start, end),
-                c,
-                &used,
-                step,
-            ));
+        // Each run's constraint, then the boundaries between runs moved to
+        // the onset / release of the force along the direction that changes.
+        let cons: Vec<Option<Constraint>> = subs.iter().map(|s| aggregate(&svds, &est.k, &s.3, s.2)).collect();
+        for j in 1..subs.len() {
+            let (lo, hi) = (subs[j - 1].0 + 2, subs[j].1.saturating_sub(1));
+            if let (Some(c0), Some(c1)) = (&cons[j - 1], &cons[j]) {
+                let r = &RefineCtx {
+                    p: &p3,
+                    f: &f3,
+                    bias: &stats.bias,
+                    window: w,
+                };
+                let cut = refine_internal(r, (c0, &subs[j - 1].3), (c1, &subs[j].3), subs[j].0, lo, hi);
+                subs[j - 1].1 = cut - 1;
+                subs[j].0 = cut;
+            }
+        }
+        // Re-aggregated over the windows wholly inside the refined spans
+        // (a window straddling a slide into a wall mixes both constraints).
+        let cons: Vec<Option<Constraint>> = if subs.len() > 1 {
+            subs.iter()
+                .zip(cons)
+                .map(|(s, con)| {
+                    let inner: Vec<usize> =
+                        s.3.iter()
+                            .copied()
+                            .filter(|&i| i >= s.0 + half && i + w <= s.1 + half + 1)
+                            .collect();
+                    if inner.is_empty() {
+                        con
+                    } else {
+                        aggregate(&svds, &est.k, &inner, s.2).or(con)
+                    }
+                })
+                .collect()
+        } else {
+            cons
+        };
+        for ((start, end, _, _), con) in subs.into_iter().zip(cons) {
+            segments.push(contact_segment(t, &p3, &f3, &stats.bias, (start, end), con, step));
         }
         prev = b;
     }
@@ -226,107 +253,4 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
     };
     program.validate()?;
     Ok((program, analysis))
-}
-
-fn free_segment(t: &[f64], p: &[[f64; 3]], a: usize, b: usize, step: usize) -> Segment {
-    Segment {
-        kind: SegmentKind::Free,
-        t_start: t[a],
-        t_end: t[b],
-        path: decimate_path(t, p, a, b, step),
-        exit: ExitCondition::PathEnd,
-        contact: None,
-    }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn contact_segment(
-    t: &[f64],
-    p: &[[f64; 3]],
-    f: &[[f64; 3]],
-    k: &[[[f64; 3]; 3]],
-    svds: &[Option<WindowSvd>],
-    bias: &[f64; 3],
-    (a, b): (usize, usize),
-    c: usize,
-    used: &[usize],
-    step: usize,
-) -> Segment {
-    let len = (b - a + 1) as f64;
-    let mean_f: [f64; 3] = std::array::from_fn(|j| f[a..=b].iter().map(|x| x[j] - bias[j]).sum::<f64>() / len);
-    let centre: [f64; 3] = std::array::from_fn(|j| p[a..=b].iter().map(|x| x[j]).sum::<f64>() / len);
-    let fnorm = dot(&mean_f, &mean_f).sqrt().max(f64::MIN_POSITIVE);
-    let (mut dirs, stiff, identified) = match aggregate(svds, k, used, c) {
-        Some(con) => (con.directions, con.stiffness, true),
-        None => (vec![mean_f.map(|x| -x / fnorm)], vec![0.0], false),
-    };
-    // Out of the surface: against the mean contact force.
-    for d in dirs.iter_mut() {
-        if dot(d, &mean_f) > 0.0 {
-            *d = d.map(|x| -x);
-        }
-        let nd = dot(d, d).sqrt();
-        *d = d.map(|x| x / nd);
-    }
-    let normal = dirs[0];
-    let fn_series: Vec<f64> = f
-        .iter()
-        .map(|x| -((x[0] - bias[0]) * normal[0] + (x[1] - bias[1]) * normal[1] + (x[2] - bias[2]) * normal[2]))
-        .collect();
-    let path = decimate_path(t, p, a, b, step);
-    let tangential_path = tangential(&path, &dirs, &centre);
-    Segment {
-        kind: SegmentKind::Contact,
-        t_start: t[a],
-        t_end: t[b],
-        exit: ExitCondition::PathEnd,
-        contact: Some(ContactData {
-            normal,
-            stiffness_estimate: stiff[0],
-            direction_stiffness: stiff,
-            constrained_directions: dirs,
-            identified,
-            force_profile: decimate_force(t, &fn_series, a, b, step),
-            tangential_path,
-        }),
-        path,
-    }
-}
-
-/// Exit conditions: into a contact, a guarded move (force above `f_on`
-/// against the next normal, or along a newly constrained direction); out of
-/// a contact into free space, force below `f_off` for `dwell`; otherwise the
-/// path's end.
-fn set_exits(segments: &mut [Segment], f_on: f64, f_off: f64, dwell: f64) {
-    for i in 0..segments.len().saturating_sub(1) {
-        let (cur, next) = (&segments[i], &segments[i + 1]);
-        segments[i].exit = match (&cur.contact, &next.contact) {
-            (None, Some(nc)) => ExitCondition::ForceAbove {
-                threshold: f_on,
-                direction: nc.normal.map(|x| -x),
-            },
-            (Some(_), None) => ExitCondition::ForceBelow {
-                threshold: f_off,
-                dwell,
-            },
-            (Some(cc), Some(nc)) if nc.constrained_directions.len() > cc.constrained_directions.len() => {
-                // The new direction: the one least in the span of the current ones.
-                let new = nc
-                    .constrained_directions
-                    .iter()
-                    .min_by(|x, y| {
-                        let proj =
-                            |d: &[f64; 3]| cc.constrained_directions.iter().map(|e| dot(d, e).powi(2)).sum::<f64>();
-                        proj(x).total_cmp(&proj(y))
-                    })
-                    .copied()
-                    .unwrap_or(nc.normal);
-                ExitCondition::ForceAbove {
-                    threshold: f_on,
-                    direction: new.map(|x| -x),
-                }
-            }
-            _ => ExitCondition::PathEnd,
-        };
-    }
 }
