@@ -63,6 +63,7 @@ def synthetic_contact_task(
     stick_velocity: float,
     approach_height: float,
     contacts: int,
+    slide_into_second: bool,
 ) -> dict[str, Any]: ...
 def replay_program(
     program: dict[str, Any],

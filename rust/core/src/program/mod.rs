@@ -2,10 +2,12 @@
 //! ([`segment`]) and the program types the executor replays
 //! (DESIGN.md § Segmentation, § Task program).
 
+pub mod build;
 pub mod config;
 pub mod constraints;
 pub mod contact;
 pub mod path;
+pub mod reversal;
 pub mod segment;
 pub mod types;
 pub mod validate;
