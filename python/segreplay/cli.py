@@ -36,7 +36,7 @@ from .cli_options import (
     load_input,
     output_path,
 )
-from .commands import register_analyze, register_replay
+from .commands import register_analyze, register_demo, register_replay
 from .errors import SegreplayError
 from .inspection import describe, format_description
 
@@ -78,7 +78,12 @@ def _inspect(args: argparse.Namespace) -> int:
 
 # Subcommands in the order ``--help`` lists them (the main job first; the
 # analysis and replay commands live in :mod:`segreplay.commands`).
-COMMANDS: tuple[Callable[[Any], None], ...] = (register_analyze, register_replay, _register_inspect)
+COMMANDS: tuple[Callable[[Any], None], ...] = (
+    register_demo,
+    register_analyze,
+    register_replay,
+    _register_inspect,
+)
 
 
 # ------------------------------------------------------------ entry point

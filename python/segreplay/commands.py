@@ -1,5 +1,5 @@
-"""The ``segreplay analyze`` and ``segreplay replay`` subcommands (and the
-figure and metrics writing they share with ``segreplay demo``)."""
+"""The ``segreplay demo``, ``analyze`` and ``replay`` subcommands and the
+figure and metrics writing they share."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ from .progress import stage
 from .replay import ReplayTrace, evaluate, replay
 from .scoring import segmentation_scores
 
-__all__ = ["register_analyze", "register_replay", "write_figures", "write_json"]
+__all__ = ["register_analyze", "register_demo", "register_replay", "write_figures", "write_json"]
 
 
 def write_json(path: str | os.PathLike[str], data: Any) -> Path:
@@ -167,3 +167,66 @@ def _table(sections: dict[str, dict[str, Any]]) -> str:
             rows.append((f"{name}.{k}", text))
     width = max(len(r[0]) for r in rows) if rows else 0
     return "\n".join(f"  {k:<{width}}  {v}" for k, v in rows)
+
+
+# ------------------------------------------------------------ demo
+
+
+def register_demo(sub: Any) -> None:
+    """``segreplay demo [-o DIR] [--scenario …] [--seed N]``: the main job."""
+    p = sub.add_parser(
+        "demo",
+        help="the main job: simulated demonstration -> analysis -> replay, with figures",
+        description=(
+            "Simulate a person demonstrating a wiping task on the simulated arm, analyse it into a task "
+            "program, replay the program in the same environment and score both against the ground "
+            "truth. Writes demonstration.csv (+ .truth.json), program.json, trace.npz, metrics.json and "
+            "the figures (PNG) to DIR, and prints a summary."
+        ),
+    )
+    p.add_argument("-o", "--output", default="segreplay-demo", metavar="DIR", help="output directory")
+    p.add_argument(
+        "--scenario",
+        choices=("wipe", "tilted", "wall", "edge"),
+        default="wipe",
+        help="the demonstrated task (default wipe: planar2 on a table)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="the teacher's seed (default 0)")
+    p.set_defaults(handler=_demo)
+
+
+def _demo(args: argparse.Namespace) -> int:
+    from .teacher import simulate_demonstration
+
+    quiet = args.quiet
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise DataError(f"{out}: exists and is not a directory", "output")
+    with stage(f"simulating the teacher ({args.scenario}, seed {args.seed})", enabled=not quiet):
+        demo = simulate_demonstration(args.scenario, args.seed)
+    out.mkdir(parents=True, exist_ok=True)
+    demo_path = out / "demonstration.csv"
+    demo.save(demo_path)
+    with stage("analysing", enabled=not quiet):
+        program = segment(demo, source=demo_path)
+        scores = segmentation_scores(program, demo.truth)
+    program.save(out / "program.json")
+    env = {"surfaces": [{k: s[k] for k in _ENV_KEYS} for s in demo.truth["surfaces"]]}
+    arm = str(demo.truth.get("arm", "planar2"))
+    with stage("replaying", enabled=not quiet):
+        trace = replay(program, env=env, arm=arm)  # type: ignore[arg-type]
+        metrics = evaluate(trace, program)
+    trace.save(out / "trace.npz")
+    write_json(out / "env.json", env)
+    write_json(out / "metrics.json", {"segmentation": scores, "replay": metrics})
+    with stage("plotting", enabled=not quiet):
+        figures = write_figures(out, demo, program, trace)
+    kinds = [s.kind for s in program.segments]
+    print(f"segreplay demo: {args.scenario}, seed {args.seed}, arm {arm}; output in {out}/")
+    print(f"  program: {len(kinds)} segments ({kinds.count('contact')} contact)")
+    print(_table({"segmentation": scores, "replay": metrics}))
+    print("  figures: " + ", ".join(f.name for f in figures))
+    return 0
+
+
+_ENV_KEYS = ("shape", "point", "normal", "stiffness", "damping", "friction")
