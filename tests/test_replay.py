@@ -15,7 +15,7 @@ import pytest
 
 import segreplay as sr
 from segreplay import datasets
-from segreplay.replay import MODES, default_environment
+from segreplay.execution import MODES, choose_arm, default_environment, demonstrated_environment
 
 
 def _table(dz: float = 0.0, k: float = 2e4, tilt_deg: float = 0.0) -> dict[str, Any]:
@@ -135,3 +135,14 @@ def test_bad_input_is_a_data_error(program: sr.TaskProgram, tmp_path: Path) -> N
     (tmp_path / "junk.npz").write_bytes(b"PK\x03\x04 truncated")
     with pytest.raises(sr.DataError):
         sr.ReplayTrace.load(tmp_path / "junk.npz")
+
+
+def test_the_demonstrated_environment_is_recovered_from_the_program(program: sr.TaskProgram) -> None:
+    env = demonstrated_environment(program)
+    (plane,) = env["surfaces"]
+    assert np.degrees(np.arccos(min(1.0, float(np.dot(plane["normal"], [0.0, 0.0, 1.0]))))) < 1.0
+    assert abs(plane["point"][2]) < 1e-3  # the force onset is on the surface
+    assert abs(plane["stiffness"] - 2e4) / 2e4 < 0.1
+    assert choose_arm(program) == "planar2"
+    m = sr.evaluate(sr.replay(program), program)
+    assert m["completed"] and m["contact_losses"] == 0 and m["force_rms_error_rel"] <= 0.10

@@ -21,10 +21,10 @@ from .estimation import (
     rolling_wls,
     rolling_wls_diagnostics,
 )
+from .execution import ReplayTrace, evaluate, replay
 from .linalg import svd3
 from .preprocess import Preprocessing, preprocess
 from .program import SegmentationAnalysis, TaskProgram, segment
-from .replay import ReplayTrace, evaluate, replay
 from .teacher import TeacherRun, simulate_demonstration, simulate_teacher
 
 __version__: str = _core.__version__

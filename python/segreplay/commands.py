@@ -13,10 +13,10 @@ from .cli_options import add_input_arguments, load_input, output_path
 from .demonstration import Demonstration
 from .errors import DataError
 from .estimation import estimate_impedance
+from .execution import ReplayTrace, evaluate, replay
 from .figures import plot_demonstration, plot_replay, plot_stiffness, plot_timeline, spans_of
 from .program import TaskProgram, segment
 from .progress import stage
-from .replay import ReplayTrace, evaluate, replay
 from .scoring import segmentation_scores
 
 __all__ = ["register_analyze", "register_demo", "register_replay", "write_figures", "write_json"]
@@ -134,9 +134,18 @@ def register_replay(sub: Any) -> None:
         ),
     )
     p.add_argument("program", metavar="PROGRAM", help="a task program (.json)")
-    p.add_argument("--env", metavar="JSON", help="the replay environment (default: the table at z = 0)")
-    arms = ("planar2", "spatial3")
-    p.add_argument("--arm", choices=arms, default="planar2", help="the arm (default planar2)")
+    p.add_argument(
+        "--env",
+        metavar="JSON",
+        help="the replay environment (default: the demonstrated one, from the program)",
+    )
+    arms = ("auto", "planar2", "spatial3")
+    p.add_argument(
+        "--arm",
+        choices=arms,
+        default="auto",
+        help="the arm (default auto: planar2 for a demo in the X-Z plane)",
+    )
     p.add_argument("--baseline", choices=("playback",), help="plain playback of the recorded path instead")
     p.add_argument("-o", "--output", required=True, metavar="TRACE", help="the trace to write (.npz)")
     p.add_argument("--metrics", metavar="JSON", help="write the replay metrics here")

@@ -24,7 +24,15 @@ from .errors import DataError
 from .fileio import atomic_path
 from .program import TaskProgram
 
-__all__ = ["MODES", "ReplayTrace", "default_environment", "evaluate", "replay"]
+__all__ = [
+    "MODES",
+    "ReplayTrace",
+    "choose_arm",
+    "default_environment",
+    "demonstrated_environment",
+    "evaluate",
+    "replay",
+]
 
 Array = NDArray[np.float64]
 
@@ -52,11 +60,59 @@ def default_environment() -> dict[str, Any]:
     }
 
 
-def _env_dict(env: Any) -> dict[str, Any]:
+#: Contact parameters a program does not estimate, for :func:`demonstrated_environment`.
+DEFAULT_DAMPING, DEFAULT_FRICTION, DEFAULT_STIFFNESS = 50.0, 0.3, 2e4
+
+
+def demonstrated_environment(program: TaskProgram) -> dict[str, Any]:
+    """The environment the program was demonstrated in, as far as it knows it.
+
+    One plane per constrained direction of each contact segment, through the
+    tool's position at the segment's force onset, with the estimated stiffness
+    along that direction (``DEFAULT_STIFFNESS`` when the constraint was not
+    identified). Damping and friction are not estimated: ``DEFAULT_DAMPING``
+    and ``DEFAULT_FRICTION``. Planes within 5° and 5 mm of one already found
+    are the same surface.
+    """
+    planes: list[dict[str, Any]] = []
+    for s in program.contact_segments:
+        assert s.constrained_directions is not None and s.direction_stiffness is not None
+        point = s.path.p[0]
+        for d, k in zip(s.constrained_directions, s.direction_stiffness, strict=True):
+            n = _unit(d)
+            same = [
+                q
+                for q in planes
+                if float(np.asarray(q["normal"]) @ n) > np.cos(np.radians(5.0))
+                and abs(float((point - np.asarray(q["point"])) @ n)) < 5e-3
+            ]
+            if same:
+                continue
+            stiffness = float(k) if s.identified and k > 0 else DEFAULT_STIFFNESS
+            planes.append(
+                {
+                    "shape": "plane",
+                    "point": [float(x) for x in point],
+                    "normal": [float(x) for x in n],
+                    "stiffness": stiffness,
+                    "damping": DEFAULT_DAMPING,
+                    "friction": DEFAULT_FRICTION,
+                }
+            )
+    return {"surfaces": planes} if planes else default_environment()
+
+
+def choose_arm(program: TaskProgram) -> Literal["planar2", "spatial3"]:
+    """``"planar2"`` when every path stays in the X–Z plane (|y| < 2 mm), else ``"spatial3"``."""
+    ys = np.concatenate([s.path.p[:, 1] for s in program.segments] + [program.start_pose[1:2]])
+    return "planar2" if float(np.max(np.abs(ys))) < 2e-3 else "spatial3"
+
+
+def _env_dict(env: Any, program: TaskProgram | None = None) -> dict[str, Any]:
     """``env`` (None, a dict, a JSON file path, or an object with ``to_dict()``)
-    as the environment dict."""
+    as the environment dict; ``None`` is the program's demonstrated environment."""
     if env is None:
-        return default_environment()
+        return demonstrated_environment(program) if program is not None else default_environment()
     if isinstance(env, (str, os.PathLike)):
         try:
             text = Path(env).read_text(encoding="utf-8")
@@ -168,7 +224,7 @@ class ReplayTrace:
 def replay(
     program: TaskProgram,
     env: Any = None,
-    arm: Literal["planar2", "spatial3"] = "planar2",
+    arm: Literal["auto", "planar2", "spatial3"] = "auto",
     *,
     baseline: Literal["playback"] | None = None,
     playback_stiffness: float = 2000.0,
@@ -188,9 +244,12 @@ def replay(
         The program (from :func:`segreplay.segment` or :meth:`TaskProgram.load`).
     env : dict, path or None
         The replay environment in DESIGN.md's JSON form (a dict, a JSON file, or
-        an object with ``to_dict()``); ``None`` is the default table at z = 0.
-    arm : {"planar2", "spatial3"}
+        an object with ``to_dict()``); ``None`` replays in the demonstrated
+        environment (:func:`demonstrated_environment`).
+    arm : {"auto", "planar2", "spatial3"}
         The simulated arm; it starts with its tip at the program's start pose.
+        ``"auto"`` (:func:`choose_arm`): planar2 for a demonstration in the
+        X–Z plane, spatial3 otherwise.
     baseline : {"playback"} or None
         ``"playback"`` plays the recorded path back under stiff position control
         (``playback_stiffness``, N/m) instead of the segmented replay.
@@ -223,7 +282,9 @@ def replay(
         raise DataError(f"program: expected a TaskProgram, got {type(program).__name__}", "program")
     if baseline not in (None, "playback"):
         raise DataError(f"baseline: expected 'playback' or None, got {baseline!r}", "baseline")
-    env_d = _env_dict(env)
+    env_d = _env_dict(env, program)
+    if arm == "auto":
+        arm = choose_arm(program)
     out = _core.replay_program(
         program.to_dict(),
         arm,
