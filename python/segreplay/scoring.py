@@ -99,7 +99,7 @@ def segmentation_scores(program: TaskProgram, truth: Mapping[str, Any]) -> dict[
             missed = True
             continue
         a, b, _ = spans[int(np.argmax(overlaps))]
-        errors.append(max(abs(a - t0), abs(b - t1)))
+        errors.append(float(max(abs(a - t0), abs(b - t1))))
     normal_err, dir_err, stiff_err = 0.0, 0.0, 0.0
     k_true = truth_stiffness(truth)
     for s in program.contact_segments:
