@@ -9,6 +9,7 @@
 //! - `motion`: minimum-jerk moves and wobble.
 //! - [`plan`]: the seeded plan (pace, strokes, push profile, wobble).
 //! - [`hand`]: the hand's spring–damper and push.
+//! - [`config`]: what a run is built from (noise, motors, torque feedback).
 //! - [`run`]: the 1 kHz run that records the arrays; [`truth`] is what it knows.
 //!
 //! ```
@@ -17,6 +18,7 @@
 //! assert_eq!(run.truth.contact_intervals.len(), 1);
 //! ```
 
+pub mod config;
 pub mod hand;
 mod layout;
 mod motion;
@@ -25,8 +27,9 @@ pub mod run;
 pub mod scenario;
 pub mod truth;
 
+pub use config::{DemoNoise, TeacherConfig};
 pub use hand::Hand;
 pub use plan::Phase;
-pub use run::{run_teacher, DemoNoise, TeacherConfig, TeacherRun};
+pub use run::{run_teacher, TeacherRun};
 pub use scenario::{Scenario, TILT_DEG};
 pub use truth::{SurfaceTruth, Truth};
