@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import segreplay as sr
 
@@ -64,6 +66,17 @@ def test_push_is_5_to_15_newtons_while_wiping(seed: int) -> None:
     assert 16.0 < tilt.max() <= np.degrees(np.arctan(0.3)) + 1e-6
     # The recorded force is the true force plus σ = 0.05 N of noise.
     assert np.std(r.demo.f - r.force_true) == pytest.approx(0.05, rel=0.05)
+
+
+@settings(max_examples=4, deadline=None, derandomize=True)
+@given(seed=st.integers(min_value=10, max_value=2**64 - 1))
+def test_any_seed_gives_one_contact_pressed_at_5_to_15_newtons(seed: int) -> None:
+    r = sr.simulate_teacher("wipe", seed)
+    assert r.demo.truth["seed"] == seed
+    assert len(r.demo.truth["contact_intervals"]) == 1
+    a, b = phase(r.demo, "wipe")
+    wiping = (r.demo.t >= a) & (r.demo.t < b)
+    assert 5.0 <= r.normal_force[wiping, 0].min() <= r.normal_force[wiping, 0].max() <= 15.0
 
 
 def test_truth_format_is_json_and_names_the_surface() -> None:
