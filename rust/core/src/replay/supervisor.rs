@@ -25,6 +25,7 @@
 use super::config::ReplayConfig;
 use super::interp::{min_jerk, path_at, scalar_at};
 use super::plan::{plan, SegmentPlan};
+use super::surface::SurfaceTracker;
 use crate::control::{ContactMode, Hysteresis, ImpedanceGains, Setpoint};
 use crate::error::Result;
 use crate::model::JointVector;
@@ -41,6 +42,10 @@ pub const NO_LIFT_OFF: &str = "lift-off not detected: the force stayed above f_o
 
 /// Time the arm settles at the end of the last path before the run ends, s.
 const SETTLE: f64 = 0.2;
+/// Memory of the contact's surface-shape fit, s.
+const SURFACE_MEMORY: f64 = 1.0;
+/// Tangential spread below which the fitted slope is shrunk to zero, m.
+const SURFACE_RESOLUTION: f64 = 5e-3;
 
 /// The executor's phase within a segment (the low 4 bits of the trace's mode).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,6 +60,7 @@ enum Phase {
         offset: Vector3<f64>,
         anchor: Vector3<f64>,
         integral: f64,
+        surface: SurfaceTracker,
     },
     Lift {
         from: Vector3<f64>,
@@ -160,10 +166,13 @@ impl ProgramReplay {
         let start = path.map_or(obs.tip, |p| Vector3::from(p.p[0]));
         let free = free_projector(&self.plans[seg]);
         let offset = free * (obs.tip - start);
+        let p = &self.plans[seg];
+        let surface = SurfaceTracker::new(p.frame, p.constrained, obs.tip, SURFACE_MEMORY, SURFACE_RESOLUTION);
         let phase = Phase::Contact {
             offset,
             anchor: obs.tip,
             integral: 0.0,
+            surface,
         };
         self.enter(seg, phase, obs, cmd);
         self.hysteresis.reset(ContactMode::Contact);
@@ -220,6 +229,7 @@ impl ProgramReplay {
             offset,
             anchor,
             mut integral,
+            mut surface,
         }) = self.phase
         else {
             return Flow::Continue;
@@ -239,15 +249,21 @@ impl ProgramReplay {
         let dt = self.last_t.map_or(0.0, |l| (obs.t - l).max(0.0));
         let limit = 0.5 * p.peak_force + 2.0;
         integral = (integral + self.cfg.force_integral_gain * dt * (wanted - self.push(obs))).clamp(-limit, limit);
+        // Never command less than the contact threshold while in contact (the
+        // executor must not lose the contact by itself), without winding up.
+        integral = integral.max(self.f_on - wanted);
+        surface.update(dt, &obs.tip);
+        let along = free * (v - offset * db);
         cmd.setpoint = Setpoint {
             position: free * (x + offset * (1.0 - b)) + constrained * anchor,
-            velocity: free * (v - offset * db),
-            force: -p.normal * (wanted + integral),
+            velocity: along + surface.follow(&along),
+            force: -p.normal * (wanted + integral).max(self.f_on),
         };
         self.phase = Some(Phase::Contact {
             offset,
             anchor,
             integral,
+            surface,
         });
         if tau < p.release {
             return Flow::Continue;
