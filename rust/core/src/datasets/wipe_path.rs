@@ -45,7 +45,7 @@ pub(super) struct Plan {
 
 /// The tool starts `gap` (m) short of a second surface along the lateral
 /// axis, slides into it after one stroke, presses into the edge with
-/// `force` (N, ±30 %, stiffness `stiffness` N/m) and slides back out one
+/// `force` (N, varying ±35 % at 0.9 and 2.9 Hz, stiffness `stiffness` N/m) and slides back out one
 /// stroke before the end of the wipe.
 pub(super) struct Slide {
     pub gap: f64,
@@ -67,7 +67,9 @@ impl Plan {
         let t_in = 0.3 + self.stroke_time;
         let t_out = dur - 0.3 - self.stroke_time - 0.5;
         let ramp = min_jerk((tau - t_in) / 0.5) - min_jerk((tau - t_out) / 0.5);
-        let press = sl.force * (1.0 + 0.3 * (2.0 * PI * 0.9 * tau + self.phase[1]).sin()) / sl.stiffness;
+        let wave =
+            0.2 * (2.0 * PI * 0.9 * tau + self.phase[1]).sin() + 0.15 * (2.0 * PI * 2.9 * tau + self.phase[2]).sin();
+        let press = sl.force * (1.0 + wave) / sl.stiffness;
         -sl.gap + ramp * (sl.gap + press)
     }
 

@@ -1,4 +1,5 @@
-//! Stroke reversals: windows in which the tool's sliding motion turns back.
+//! Stroke reversals: windows in which the tool's sliding motion turns back
+//! (or starts, or stops).
 //!
 //! There the friction force flips sign over a tiny displacement and the
 //! fitted `K` picks up a large spurious stiffness along the stroke — on a
@@ -20,33 +21,24 @@ pub fn velocity(p: &[[f64; 3]], dt: f64, half: usize) -> Vec<[f64; 3]> {
         .collect()
 }
 
-/// Whether the window of sample `i` (`[i − w/2, i − w/2 + w)`) contains a
-/// reversal of the sliding motion: some sample's tangential velocity
-/// (perpendicular to the contact's mean force direction `u`), faster than
-/// `v_min`, points against the window's mean tangential velocity. Stroke
-/// ends qualify, and so does sideways jitter while the stroke is slow.
+/// Whether the window of sample `i` (`[i − w/2, i − w/2 + w)`) slides
+/// unsteadily: its tangential velocity (perpendicular to the contact's mean
+/// force direction `u`) exceeds `v_min` somewhere but drops below a fifth
+/// of its peak elsewhere — a stroke reversal, a start or a stop. While the
+/// sliding is slow, friction turns with every micro-motion of the tool,
+/// including those along the constraint, and reads as stiffness there.
+/// Windows without sliding (pressing only) are steady.
 pub fn is_reversal(v: &[[f64; 3]], i: usize, w: usize, u: &[f64; 3], v_min: f64) -> bool {
     let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     let lo = i.saturating_sub(w / 2);
     let hi = (lo + w).min(v.len());
-    let tangential = |x: &[f64; 3]| -> [f64; 3] {
-        let along = dot(x, u);
-        std::array::from_fn(|a| x[a] - along * u[a])
-    };
-    let mut mean = [0.0; 3];
+    let (mut fast, mut slow) = (0.0f64, f64::INFINITY);
     for x in &v[lo..hi] {
-        let t = tangential(x);
-        for a in 0..3 {
-            mean[a] += t[a];
-        }
+        let along = dot(x, u);
+        let t: [f64; 3] = std::array::from_fn(|a| x[a] - along * u[a]);
+        let speed = dot(&t, &t).sqrt();
+        fast = fast.max(speed);
+        slow = slow.min(speed);
     }
-    let norm = dot(&mean, &mean).sqrt();
-    if norm == 0.0 {
-        return false;
-    }
-    let m = mean.map(|x| x / norm);
-    v[lo..hi].iter().any(|x| {
-        let t = tangential(x);
-        dot(&t, &t).sqrt() > v_min && dot(&t, &m) < 0.0
-    })
+    fast > v_min && slow < 0.2 * fast
 }
