@@ -248,3 +248,19 @@ def test_synthetic_truth_is_consistent() -> None:
         seed=2, scenario="tilted", tilt_deg=10.0, force_noise=0.0, position_noise=0.0
     )
     assert np.array_equal(again.p, demo.p) and np.array_equal(again.f, demo.f)
+
+
+def test_table_to_edge_transition_segments_at_the_wall_contact() -> None:
+    demo = synthetic_contact_task(seed=1, scenario="table_to_edge")
+    prog = sr.segment(demo)
+    contacts = prog.contact_segments
+    counts = [len(s.constrained_directions) for s in contacts if s.constrained_directions is not None]
+    assert counts == [1, 2, 1]
+    (on, off) = demo.truth["edge_intervals"][0]
+    assert abs(contacts[1].t_start - on) <= 0.020
+    assert abs(contacts[1].t_end - off) <= 0.020
+    # Entering the edge is a guarded move towards the wall.
+    wall = np.asarray(demo.truth["surfaces"][1]["normal"])
+    assert contacts[0].exit.type == "force_above"
+    assert contacts[0].exit.direction is not None
+    assert float(np.dot(contacts[0].exit.direction, -wall)) > 0.99

@@ -152,6 +152,14 @@ pub fn cases() -> Vec<(&'static str, ContactTaskConfig)> {
                 ..Default::default()
             },
         ),
+        (
+            "slide",
+            ContactTaskConfig {
+                surfaces: edge(),
+                slide_into_second: true,
+                ..Default::default()
+            },
+        ),
     ]
 }
 
