@@ -4,6 +4,8 @@
 
 pub mod contact_task;
 pub mod rng;
+pub mod task_config;
 mod wipe_path;
 
-pub use contact_task::{contact_task, ContactTask, ContactTaskConfig, Plane};
+pub use contact_task::{contact_task, ContactTask};
+pub use task_config::{ContactTaskConfig, Plane};

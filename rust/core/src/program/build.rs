@@ -106,7 +106,9 @@ pub fn free_segment(t: &[f64], p: &[[f64; 3]], a: usize, b: usize, step: usize) 
 }
 
 /// A contact segment over samples `a..=b` with its aggregated constraint
-/// (`None`: not identifiable; the normal then comes from the mean force).
+/// (`None`: no usable window; the normal then comes from the mean force),
+/// `identified` when that came from identifiable windows.
+#[allow(clippy::too_many_arguments)]
 pub fn contact_segment(
     t: &[f64],
     p: &[[f64; 3]],
@@ -114,6 +116,7 @@ pub fn contact_segment(
     bias: &[f64; 3],
     (a, b): (usize, usize),
     con: Option<Constraint>,
+    identified: bool,
     step: usize,
 ) -> Segment {
     let len = (b - a + 1) as f64;
@@ -121,7 +124,7 @@ pub fn contact_segment(
     let centre: [f64; 3] = std::array::from_fn(|j| p[a..=b].iter().map(|x| x[j]).sum::<f64>() / len);
     let fnorm = dot(&mean_f, &mean_f).sqrt().max(f64::MIN_POSITIVE);
     let (mut dirs, stiff, identified) = match con {
-        Some(con) => (con.directions, con.stiffness, true),
+        Some(con) => (con.directions, con.stiffness, identified),
         None => (vec![mean_f.map(|x| -x / fnorm)], vec![0.0], false),
     };
     // Out of the surface: against the mean contact force.

@@ -89,9 +89,17 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
     }
 
     // 1./3. Window SVDs and classification.
-    let svds = window_svds(&est.k, &est.identifiable);
+    let strong = window_svds(&est.k, &est.identifiable);
+    // Fallback for contacts without identifiable windows (too stiff, too
+    // light or too noisy for the excitation test): full-rank, well-conditioned
+    // windows; their stiffness is biased low (errors in variables), so such
+    // segments are marked not identified.
+    let usable: Vec<bool> = (0..n)
+        .map(|i| est.rank[i] == est.n_regressors && est.cond[i] < cfg.impedance.cond_max)
+        .collect();
+    let weak = window_svds(&est.k, &usable);
     let half = w / 2;
-    let inside = |a: usize, b: usize| -> Vec<usize> {
+    let inside = |svds: &[Option<WindowSvd>], a: usize, b: usize| -> Vec<usize> {
         let lo = a + half;
         let hi = (b + 1 + half).checked_sub(w);
         match hi {
@@ -99,12 +107,12 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
             _ => (a..=b).filter(|&i| svds[i].is_some()).collect(),
         }
     };
-    let s_ref_of = |idx: &[usize]| {
+    let s_ref_of = |svds: &[Option<WindowSvd>], idx: &[usize]| {
         let mut s: Vec<f64> = idx.iter().filter_map(|&i| svds[i].map(|x| x.s[0])).collect();
         quantile(&mut s, 0.5)
     };
-    let all_inside: Vec<usize> = contacts.iter().flat_map(|&(a, b)| inside(a, b)).collect();
-    let s_ref_all = s_ref_of(&all_inside);
+    let all_inside: Vec<usize> = contacts.iter().flat_map(|&(a, b)| inside(&strong, a, b)).collect();
+    let s_ref_all = s_ref_of(&strong, &all_inside);
     let step = ((1.0 / (cfg.path_rate * dt)).round() as usize).max(1);
     let min_run = ((cfg.min_segment / dt).round() as usize).max(1);
     let ratio = cfg.constrained_ratio;
@@ -117,19 +125,28 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
     let mut segments: Vec<Segment> = Vec::new();
     let mut prev = 0usize;
     for &(a, b) in &contacts {
-        let idx = inside(a, b);
-        let s_ref = s_ref_of(&idx);
         // Sliding reversals (friction flips) are left unlabelled.
         let u = mean_direction(&f3[a..=b], &stats.bias);
-        let labels: Vec<Option<usize>> = idx
-            .iter()
-            .map(|&i| {
-                if is_reversal(&vel, i, w, &u, v_min) {
-                    return None;
-                }
-                svds[i].map(|x: WindowSvd| count(&x, ratio, s_ref)).filter(|&c| c > 0)
-            })
-            .collect();
+        let label = |svds: &[Option<WindowSvd>]| -> (Vec<usize>, Vec<Option<usize>>) {
+            let idx = inside(svds, a, b);
+            let s_ref = s_ref_of(svds, &idx);
+            let labels = idx
+                .iter()
+                .map(|&i| {
+                    if is_reversal(&vel, i, w, &u, v_min) {
+                        return None;
+                    }
+                    svds[i].map(|x: WindowSvd| count(&x, ratio, s_ref)).filter(|&c| c > 0)
+                })
+                .collect();
+            (idx, labels)
+        };
+        let (mut svds, mut identified) = (&strong, true);
+        let (mut idx, mut labels) = label(svds);
+        if labels.iter().all(Option::is_none) {
+            (svds, identified) = (&weak, false);
+            (idx, labels) = label(svds);
+        }
         let runs = stable_runs(&labels, min_run.min(idx.len().max(1)));
         // Sub-segments: boundaries half-way between consecutive runs.
         let mut subs: Vec<(usize, usize, usize, Vec<usize>)> = Vec::new();
@@ -154,7 +171,7 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
         }
         // Each run's constraint, then the boundaries between runs moved to
         // the onset / release of the force along the direction that changes.
-        let cons: Vec<Option<Constraint>> = subs.iter().map(|s| aggregate(&svds, &est.k, &s.3, s.2)).collect();
+        let cons: Vec<Option<Constraint>> = subs.iter().map(|s| aggregate(svds, &est.k, &s.3, s.2)).collect();
         for j in 1..subs.len() {
             let (lo, hi) = (subs[j - 1].0 + 2, subs[j].1.saturating_sub(1));
             if let (Some(c0), Some(c1)) = (&cons[j - 1], &cons[j]) {
@@ -183,7 +200,7 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
                     if inner.is_empty() {
                         con
                     } else {
-                        aggregate(&svds, &est.k, &inner, s.2).or(con)
+                        aggregate(svds, &est.k, &inner, s.2).or(con)
                     }
                 })
                 .collect()
@@ -191,7 +208,16 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
             cons
         };
         for ((start, end, _, _), con) in subs.into_iter().zip(cons) {
-            segments.push(contact_segment(t, &p3, &f3, &stats.bias, (start, end), con, step));
+            segments.push(contact_segment(
+                t,
+                &p3,
+                &f3,
+                &stats.bias,
+                (start, end),
+                con,
+                identified,
+                step,
+            ));
         }
         prev = b;
     }
@@ -212,8 +238,8 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
         contact: contact_mask,
         raw_contact: raw_mask,
         force_magnitude: m,
-        singular_values: svds.iter().map(|s| s.map_or([f64::NAN; 3], |x| x.s)).collect(),
-        n_constrained: svds
+        singular_values: strong.iter().map(|s| s.map_or([f64::NAN; 3], |x| x.s)).collect(),
+        n_constrained: strong
             .iter()
             .map(|s| {
                 s.map_or(0, |x| {

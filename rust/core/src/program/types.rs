@@ -84,9 +84,12 @@ pub struct ContactData {
     pub stiffness_estimate: f64,
     /// Stiffness along each constrained direction, N/m (`dᵀ K d`).
     pub direction_stiffness: Vec<f64>,
-    /// The constraint was identified from the stiffness (false: the segment
-    /// was too short or never excited; `normal` then comes from the mean
-    /// force alone and the stiffness is 0).
+    /// The constraint comes from windows that passed the estimator's
+    /// identifiability test. False: none did (too short, too stiff, too light
+    /// a push or too noisy); the directions then come from full-rank but
+    /// weakly excited windows, whose stiffness is biased low by errors in
+    /// variables, or — without those either — from the mean force alone,
+    /// with stiffness 0.
     pub identified: bool,
     /// The demonstrated normal force.
     pub force_profile: ForceProfile,

@@ -1,0 +1,33 @@
+//! A push too light for a stiff surface (1e5 N/m: the normal micro-motion
+//! stays within a few noise levels) leaves no window that passes the
+//! estimator's identifiability test. The segment is still found with its
+//! normal (from full-rank, weakly excited windows), flagged not identified,
+//! with a stiffness biased low by errors in variables — not 0, not NaN.
+#[path = "support/contact_cases.rs"]
+mod contact_cases;
+use contact_cases::*;
+use segreplay::datasets::{ContactTaskConfig, Plane};
+use segreplay::program::SegmentConfig;
+
+#[test]
+fn stiff_surface_light_push_is_flagged_not_identified() {
+    let mut plane = Plane::new([0.45, 0.0, 0.12], [0.0, 0.0, 1.0]);
+    plane.stiffness = 1e5;
+    let cfg = ContactTaskConfig {
+        surfaces: vec![plane],
+        seed: 7,
+        ..Default::default()
+    };
+    let (demo, prog) = run(&cfg, &SegmentConfig::default());
+    let s = score(&cfg, &demo, &prog);
+    assert_eq!(s.n_contact_segments, 1, "{s:?}");
+    assert!(s.boundary_error_max_s <= 0.020, "{s:?}");
+    assert!(s.normal_error_deg < 2.0, "{s:?}");
+    let c = prog.contact_segments().next().unwrap().contact.as_ref().unwrap();
+    assert!(!c.identified);
+    assert!(
+        c.stiffness_estimate > 0.5 * 1e5 && c.stiffness_estimate < 1.05e5,
+        "{}",
+        c.stiffness_estimate
+    );
+}
