@@ -259,8 +259,11 @@ class Segment:
     stiffness_estimate : float
         N/m along ``normal``; ``direction_stiffness`` (c,) along each direction.
     identified : bool
-        False when the segment was too short or unexcited to identify K
-        (``normal`` then from the mean force, stiffness 0).
+        The constraint comes from windows that passed the estimator's
+        identifiability test. False: none did (too short, too stiff, too light
+        a push, too noisy); the directions then come from full-rank but weakly
+        excited windows (stiffness biased low by errors in variables) or,
+        failing those, from the mean force (stiffness 0).
     force_profile : ForceProfile
     tangential_path : Path
         ``path`` with its components along the constrained directions fixed at their mean.
