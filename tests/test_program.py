@@ -9,6 +9,8 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import segreplay as sr
 from segreplay.datasets import synthetic_contact_task
@@ -264,3 +266,80 @@ def test_table_to_edge_transition_segments_at_the_wall_contact() -> None:
     assert contacts[0].exit.type == "force_above"
     assert contacts[0].exit.direction is not None
     assert float(np.dot(contacts[0].exit.direction, -wall)) > 0.99
+
+
+def test_boundaries_beat_the_lagging_estimator(table: tuple[sr.Demonstration, TaskProgram]) -> None:
+    # Where the window estimate first reports a constraint lags the touch by
+    # about half a window (the poster's transient misestimation); the
+    # program's boundary sits at the force onset.
+    demo, _ = table
+    prog, an = sr.segment(demo, return_analysis=True)
+    ((t_on, _),) = demo.truth["contact_intervals"]
+    first = demo.t[np.argmax((an.n_constrained >= 1) & (demo.t > t_on - 0.5))]
+    assert first - t_on > 0.05
+    assert abs(prog.contact_segments[0].t_start - t_on) <= 0.005
+
+
+finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    t0=st.floats(min_value=-1e3, max_value=1e3, allow_nan=False),
+    span=st.floats(min_value=1e-6, max_value=1e3, allow_nan=False),
+    k=st.floats(min_value=0.0, max_value=1e9, allow_nan=False),
+    xyz=st.lists(finite, min_size=3, max_size=3),
+    angle=st.floats(min_value=0.0, max_value=6.283, allow_nan=False),
+)
+def test_json_round_trip_is_exact(t0: float, span: float, k: float, xyz: list[float], angle: float) -> None:
+    t1 = t0 + span
+    if not t1 > t0:
+        return
+    n = [float(np.sin(angle)), 0.0, float(np.cos(angle))]
+    norm = float(np.linalg.norm(n))
+    n = [c / norm for c in n]
+    path = {"t": [t0, t1], "p": [xyz, xyz]}
+    d: dict[str, Any] = {
+        "format": "segreplay.program",
+        "version": 1,
+        "start_pose": xyz,
+        "source": {"sha256": None, "path": None},
+        "analysis": {
+            "f_on": 1.0,
+            "f_off": 0.5,
+            "dwell": 0.03,
+            "window": 0.3,
+            "model": "K",
+            "constrained_ratio": 0.2,
+            "min_segment": 0.3,
+            "onset_sigmas": 4.0,
+            "force_bias": [0.0, 0.1, -0.2],
+            "force_noise": 0.05,
+            "sample_rate": 1000.0,
+            "path_rate": 100.0,
+        },
+        "segments": [
+            {
+                "kind": "contact",
+                "t_start": t0,
+                "t_end": t1,
+                "path": path,
+                "exit": {"type": "force_below", "threshold": 0.5, "dwell": 0.03},
+                "normal": n,
+                "constrained_directions": [n],
+                "stiffness_estimate": k,
+                "direction_stiffness": [k],
+                "identified": True,
+                "force_profile": {"t": [t0, t1], "force": [k * 1e-9, 3.0]},
+                "tangential_path": path,
+            }
+        ],
+    }
+    import tempfile
+
+    prog = TaskProgram.from_dict(d)
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "p.json"
+        prog.save(f)
+        back = TaskProgram.load(f)
+    assert back.to_dict() == d
