@@ -22,7 +22,8 @@ from .estimation import (
     rolling_wls_diagnostics,
 )
 from .linalg import svd3
-from .program import SegmentationAnalysis, TaskProgram, segment
+from .program import TaskProgram
+from .segmentation import SegmentationAnalysis, segment
 
 __version__: str = _core.__version__
 

@@ -1,30 +1,42 @@
 """Task programs: a demonstration cut into free and contact segments.
 
-:func:`segment` runs the Rust segmentation (GIL released) and returns a
-:class:`TaskProgram`; :meth:`TaskProgram.save` / :meth:`TaskProgram.load`
-write and read its JSON form (``"format": "segreplay.program"``,
-``"version": 1``; see :data:`SCHEMA_KEYS` and ``DESIGN.md``). Loading
-validates against the schema: an unknown format or version, a missing or
-unknown key, a wrong type, NaN/inf, a non-unit normal, non-increasing times
-or an empty program raise :class:`~segreplay.errors.DataError` with a one-line
-message naming the field (``segments[2].normal``).
+:func:`segreplay.segment` makes one; :meth:`TaskProgram.save` /
+:meth:`TaskProgram.load` write and read its JSON form (``"format":
+"segreplay.program"``, ``"version": 1``; the keys are
+:data:`segreplay._schema.SCHEMA_KEYS`). Loading validates against the
+schema: an unknown format or version, a missing or unknown key, a wrong
+type, NaN/inf, a non-unit normal, non-increasing times or an empty program
+raise :class:`~segreplay.errors.DataError` with a one-line message naming
+the field (``segments[2].normal``).
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
-import math
 import os
 from dataclasses import dataclass
 from pathlib import Path as FsPath
-from typing import Any, Literal, overload
+from typing import Any, Literal
 
 import numpy as np
-from numpy.typing import NDArray
 
-from . import _core
-from .demonstration import check_rows, check_time
+from ._schema import (
+    ANALYSIS_KEYS,
+    CONTACT_KEYS,
+    EXIT_KEYS,
+    FORMAT,
+    FREE_KEYS,
+    SCHEMA_KEYS,
+    UNIT_TOL,
+    VERSION,
+    Array,
+    _fail,
+    _num,
+    _obj,
+    _times,
+    _triple,
+    _vec3,
+)
 from .errors import DataError
 from .fileio import atomic_path
 
@@ -37,121 +49,9 @@ __all__ = [
     "ForceProfile",
     "Path",
     "Segment",
-    "SegmentationAnalysis",
     "Source",
     "TaskProgram",
-    "segment",
 ]
-
-FORMAT = "segreplay.program"
-VERSION = 1
-UNIT_TOL = 1e-6
-
-ANALYSIS_KEYS = (
-    "f_on",
-    "f_off",
-    "dwell",
-    "window",
-    "model",
-    "constrained_ratio",
-    "min_segment",
-    "onset_sigmas",
-    "force_bias",
-    "force_noise",
-    "sample_rate",
-    "path_rate",
-)
-FREE_KEYS = ("kind", "t_start", "t_end", "path", "exit")
-CONTACT_KEYS = (
-    *FREE_KEYS,
-    "normal",
-    "constrained_directions",
-    "stiffness_estimate",
-    "direction_stiffness",
-    "identified",
-    "force_profile",
-    "tangential_path",
-)
-EXIT_KEYS: dict[str, tuple[str, ...]] = {
-    "force_above": ("type", "threshold", "direction"),
-    "force_below": ("type", "threshold", "dwell"),
-    "path_end": ("type",),
-    "time": ("type", "duration"),
-}
-#: Every key of the JSON form, per object (all required; no others allowed).
-SCHEMA_KEYS: dict[str, tuple[str, ...]] = {
-    "program": ("format", "version", "start_pose", "source", "analysis", "segments"),
-    "source": ("sha256", "path"),
-    "analysis": ANALYSIS_KEYS,
-    "segment (free)": FREE_KEYS,
-    "segment (contact)": CONTACT_KEYS,
-    "path": ("t", "p"),
-    "force_profile": ("t", "force"),
-    **{f"exit ({k})": v for k, v in EXIT_KEYS.items()},
-}
-
-Array = NDArray[np.float64]
-
-
-# ------------------------------------------------------------------ checking
-
-
-def _fail(field: str, reason: str) -> DataError:
-    return DataError(f"{field}: {reason}", field)
-
-
-def _obj(x: Any, field: str, keys: tuple[str, ...]) -> dict[str, Any]:
-    if not isinstance(x, dict):
-        raise _fail(field, f"expected an object, got {type(x).__name__}")
-    for k in keys:
-        if k not in x:
-            raise _fail(f"{field}.{k}" if field else k, "missing")
-    extra = [k for k in x if k not in keys]
-    if extra:
-        raise _fail(f"{field}.{extra[0]}" if field else str(extra[0]), "unknown key")
-    return x
-
-
-def _num(x: Any, field: str, minimum: float | None = None, positive: bool = False) -> float:
-    if isinstance(x, bool) or not isinstance(x, int | float):
-        raise _fail(field, f"expected a number, got {type(x).__name__}")
-    v = float(x)
-    if not math.isfinite(v):
-        raise _fail(field, f"non-finite value {v}")
-    if minimum is not None and v < minimum:
-        raise _fail(field, f"must be >= {minimum}, got {v!r}")
-    if positive and v <= 0:
-        raise _fail(field, f"must be > 0, got {v!r}")
-    return v
-
-
-def _vec3(x: Any, field: str, unit: bool = False) -> Array:
-    if not isinstance(x, list | tuple | np.ndarray) or len(x) != 3:
-        raise _fail(field, "expected 3 numbers")
-    v = np.array([_num(c, f"{field}[{i}]") for i, c in enumerate(x)], dtype=np.float64)
-    if unit and abs(float(np.linalg.norm(v)) - 1.0) > UNIT_TOL:
-        raise _fail(field, f"must be a unit vector, has norm {float(np.linalg.norm(v))!r}")
-    return v
-
-
-def _triple(v: Array) -> tuple[float, float, float]:
-    return (float(v[0]), float(v[1]), float(v[2]))
-
-
-def _times(x: Any, field: str, t_start: float, t_end: float) -> Array:
-    if not isinstance(x, list | tuple | np.ndarray) or len(x) == 0:
-        raise _fail(field, "expected a non-empty list of times")
-    t = np.array([_num(c, f"{field}[{i}]") for i, c in enumerate(x)], dtype=np.float64)
-    steps = np.diff(t)
-    if (steps <= 0).any():
-        i = int(np.argmax(steps <= 0)) + 1
-        raise DataError(f"{field}[{i}]: times not strictly increasing", field, i)
-    slack = 1e-9 * (1.0 + abs(t_end))
-    out = (t < t_start - slack) | (t > t_end + slack)
-    if out.any():
-        i = int(np.argmax(out))
-        raise DataError(f"{field}[{i}]: time {t[i]!r} outside the segment [{t_start!r}, {t_end!r}]", field, i)
-    return t
 
 
 def _path(x: Any, field: str, t_start: float, t_end: float) -> Path:
@@ -509,200 +409,3 @@ def _dumps(x: Any, indent: int = 0) -> str:
         items = [pad + _dumps(v, indent + 1) for v in x]
         return "[\n" + ",\n".join(items) + "\n" + "  " * indent + "]"
     return json.dumps(x, allow_nan=False)
-
-
-# ------------------------------------------------------------------ segmentation
-
-
-@dataclass(frozen=True, eq=False)
-class SegmentationAnalysis:
-    """Per-sample diagnostics of :func:`segment` (for figures such as the poster's Fig. 6).
-
-    Attributes
-    ----------
-    t : (N,) array
-        Sample times, s.
-    contact : (N,) bool array
-        Inside a contact segment (after the onset/release refinement).
-    raw_contact : (N,) bool array
-        Contact by the force hysteresis alone.
-    force_magnitude : (N,) array
-        ``|f − bias|``, N.
-    singular_values : (N, 3) array
-        Singular values of each window's stiffness, N/m, descending (NaN
-        where the window is not identifiable).
-    n_constrained : (N,) int array
-        Constrained directions per window (0 in free space or when not identifiable).
-    K : (N, 3, 3) array
-        The stiffness estimate, N/m.
-    identifiable : (N,) bool array
-    """
-
-    t: Array
-    contact: NDArray[np.bool_]
-    raw_contact: NDArray[np.bool_]
-    force_magnitude: Array
-    singular_values: Array
-    n_constrained: NDArray[np.uint8]
-    K: Array
-    identifiable: NDArray[np.bool_]
-
-
-def _sha256(path: str | os.PathLike[str]) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
-@overload
-def segment(
-    demo: Any,
-    *,
-    window: float = 0.3,
-    model: Literal["K", "KB", "KBM"] = "K",
-    f_on: float | None = None,
-    f_off: float | None = None,
-    dwell: float = 0.03,
-    constrained_ratio: float = 0.2,
-    min_segment: float = 0.3,
-    onset_sigmas: float = 4.0,
-    force_bias: tuple[float, float, float] | None = None,
-    path_rate: float = 100.0,
-    derivative_window: float = 0.031,
-    derivative_order: int = 5,
-    position_noise: float | None = None,
-    source: str | os.PathLike[str] | None = None,
-    return_analysis: Literal[False] = False,
-) -> TaskProgram: ...
-
-
-@overload
-def segment(
-    demo: Any,
-    *,
-    window: float = 0.3,
-    model: Literal["K", "KB", "KBM"] = "K",
-    f_on: float | None = None,
-    f_off: float | None = None,
-    dwell: float = 0.03,
-    constrained_ratio: float = 0.2,
-    min_segment: float = 0.3,
-    onset_sigmas: float = 4.0,
-    force_bias: tuple[float, float, float] | None = None,
-    path_rate: float = 100.0,
-    derivative_window: float = 0.031,
-    derivative_order: int = 5,
-    position_noise: float | None = None,
-    source: str | os.PathLike[str] | None = None,
-    return_analysis: Literal[True],
-) -> tuple[TaskProgram, SegmentationAnalysis]: ...
-
-
-def segment(
-    demo: Any,
-    *,
-    window: float = 0.3,
-    model: Literal["K", "KB", "KBM"] = "K",
-    f_on: float | None = None,
-    f_off: float | None = None,
-    dwell: float = 0.03,
-    constrained_ratio: float = 0.2,
-    min_segment: float = 0.3,
-    onset_sigmas: float = 4.0,
-    force_bias: tuple[float, float, float] | None = None,
-    path_rate: float = 100.0,
-    derivative_window: float = 0.031,
-    derivative_order: int = 5,
-    position_noise: float | None = None,
-    source: str | os.PathLike[str] | None = None,
-    return_analysis: bool = False,
-) -> TaskProgram | tuple[TaskProgram, SegmentationAnalysis]:
-    """Cut a demonstration into free and contact segments: a :class:`TaskProgram`.
-
-    The impedance ``f = c + K p`` is estimated over sliding windows; contact
-    is found by force hysteresis (``f_on > f_off``, minimum ``dwell``) and
-    each boundary is moved to the force onset / release; inside a contact,
-    the constrained directions are the right singular vectors of ``K`` with
-    a singular value ≥ ``constrained_ratio`` × the largest, aggregated over
-    the windows wholly inside the segment (friction-leaking stroke reversals
-    left out), their sign set against the mean contact force.
-
-    Parameters
-    ----------
-    demo : Demonstration or any object with ``t``, ``p``, ``f``
-        Uniformly sampled (resample first).
-    window, model, derivative_window, derivative_order, position_noise
-        Impedance estimation (see :func:`segreplay.estimate_impedance`).
-    f_on, f_off : float, optional
-        Contact thresholds on ``|f − bias|``, N. Default ``f_on = max(10 σ_f,
-        0.1 F₉₅)`` (σ_f: free-space force noise, F₉₅: 95th percentile of the
-        force magnitude), ``f_off = f_on / 2``.
-    dwell : float
-        Minimum time in each contact state, s.
-    constrained_ratio : float
-        In (0, 1): singular-value fraction that counts as constrained.
-    min_segment : float
-        Shortest stretch of one set of constrained directions inside a contact, s.
-    onset_sigmas : float
-        Boundary refinement level in free-space force-noise σ.
-    force_bias : 3 floats, optional
-        Known sensor bias, N; default: estimated from the free samples.
-    path_rate : float
-        Rate of the stored paths and force profiles, Hz.
-    source : path, optional
-        The demonstration file: its SHA-256 and path go into ``program.source``.
-    return_analysis : bool
-        Also return the per-sample :class:`SegmentationAnalysis`.
-
-    Returns
-    -------
-    TaskProgram, or (TaskProgram, SegmentationAnalysis) with ``return_analysis``.
-
-    Raises
-    ------
-    DataError
-        Bad or non-uniform data, bad parameters.
-
-    Examples
-    --------
-    >>> import segreplay as sr
-    >>> demo = sr.datasets.synthetic_contact_task(seed=0)
-    >>> prog = sr.segment(demo)
-    >>> [s.kind for s in prog.segments]
-    ['free', 'contact', 'free']
-    >>> round(prog.contact_segments[0].normal[2], 3)
-    1.0
-    """
-    t = check_time(demo.t)
-    p = check_rows(demo.p, "p", len(t), 3)
-    f = check_rows(demo.f, "f", len(t), 3)
-    if model not in ("K", "KB", "KBM"):
-        raise DataError(f'model: expected "K", "KB" or "KBM", got {model!r}', "model")
-    bias = None if force_bias is None else _triple(_vec3(list(force_bias), "force_bias"))
-    d, a = _core.segment(
-        t,
-        p,
-        f,
-        float(window),
-        model,
-        float(derivative_window),
-        int(derivative_order),
-        None if position_noise is None else float(position_noise),
-        None if f_on is None else float(f_on),
-        None if f_off is None else float(f_off),
-        float(dwell),
-        float(constrained_ratio),
-        float(min_segment),
-        float(onset_sigmas),
-        bias,
-        float(path_rate),
-    )
-    if source is not None:
-        d["source"] = {"sha256": _sha256(source), "path": os.fspath(source)}
-    program = TaskProgram.from_dict(d)
-    if not return_analysis:
-        return program
-    analysis = SegmentationAnalysis(t=t, **a)
-    return program, analysis
