@@ -343,3 +343,22 @@ def test_json_round_trip_is_exact(t0: float, span: float, k: float, xyz: list[fl
         prog.save(f)
         back = TaskProgram.load(f)
     assert back.to_dict() == d
+
+
+def test_recording_that_starts_and_ends_in_contact() -> None:
+    demo = synthetic_contact_task(seed=0)
+    inside = (demo.t > 3.0) & (demo.t < 5.0)
+    cut = sr.Demonstration(t=demo.t[inside] - demo.t[inside][0], p=demo.p[inside], f=demo.f[inside])
+    prog = sr.segment(cut)
+    assert [s.kind for s in prog.segments] == ["contact"]
+    assert prog.analysis.force_bias == (0.0, 0.0, 0.0)  # no free space: no bias removed
+    assert prog.segments[0].normal is not None
+    assert _angle_deg(prog.segments[0].normal, [0.0, 0.0, 1.0]) < 2.0
+
+
+def test_force_bias_is_estimated_and_reported() -> None:
+    demo = synthetic_contact_task(seed=0, strokes=2, force_bias=(0.4, -0.3, 0.5))
+    prog = sr.segment(demo)
+    assert np.allclose(prog.analysis.force_bias, (0.4, -0.3, 0.5), atol=0.01)
+    given_bias = sr.segment(demo, force_bias=(0.4, -0.3, 0.5))
+    assert given_bias.analysis.force_bias == (0.4, -0.3, 0.5)

@@ -51,6 +51,13 @@ pub fn force_stats(f: &[[f64; 3]], free: &[bool]) -> ForceStats {
         })
         .collect();
     let noise = median_of(axis_noise.into_iter().filter(|x| x.is_finite()));
+    // Free space looks like noise about the bias. Samples that spread far
+    // more (a recording that starts in contact: its quietest samples are a
+    // light push) give no bias: none is removed rather than a wrong one.
+    let spread = (0..3)
+        .map(|a| median_of((0..f.len()).filter(|&i| free[i]).map(|i| (f[i][a] - bias[a]).abs())) / 0.6745)
+        .fold(0.0f64, f64::max);
+    let bias = if spread > 10.0 * noise + 1e-12 { [0.0; 3] } else { bias };
     let mut mags: Vec<f64> = f.iter().map(|x| norm_minus(x, &bias)).collect();
     let scale = quantile(&mut mags, 0.95);
     ForceStats {
