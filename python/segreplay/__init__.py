@@ -24,7 +24,8 @@ from .estimation import (
 from .execution import ReplayTrace, evaluate, replay
 from .linalg import svd3
 from .preprocess import Preprocessing, preprocess
-from .program import SegmentationAnalysis, TaskProgram, segment
+from .program import TaskProgram
+from .segmentation import SegmentationAnalysis, segment
 from .teacher import TeacherRun, simulate_demonstration, simulate_teacher
 
 __version__: str = _core.__version__

@@ -15,9 +15,10 @@ from .errors import DataError
 from .estimation import estimate_impedance
 from .execution import ReplayTrace, evaluate, replay
 from .figures import plot_demonstration, plot_replay, plot_stiffness, plot_timeline, spans_of
-from .program import TaskProgram, segment
+from .program import TaskProgram
 from .progress import stage
 from .scoring import segmentation_scores
+from .segmentation import segment
 
 __all__ = ["register_analyze", "register_demo", "register_replay", "write_figures", "write_json"]
 
