@@ -60,7 +60,6 @@ enum Phase {
         offset: Vector3<f64>,
         anchor: Vector3<f64>,
         integral: f64,
-        surface: SurfaceTracker,
     },
     Lift {
         from: Vector3<f64>,
@@ -97,6 +96,8 @@ pub struct ProgramReplay {
     t0: f64,
     last_t: Option<f64>,
     hints: [usize; 2],
+    /// The felt surface of the current contact.
+    surface: SurfaceTracker,
 }
 
 impl ProgramReplay {
@@ -120,6 +121,13 @@ impl ProgramReplay {
             t0: 0.0,
             last_t: None,
             hints: [0; 2],
+            surface: SurfaceTracker::new(
+                Matrix3::identity(),
+                1,
+                Vector3::zeros(),
+                SURFACE_MEMORY,
+                SURFACE_RESOLUTION,
+            ),
         })
     }
 
@@ -167,12 +175,11 @@ impl ProgramReplay {
         let free = free_projector(&self.plans[seg]);
         let offset = free * (obs.tip - start);
         let p = &self.plans[seg];
-        let surface = SurfaceTracker::new(p.frame, p.constrained, obs.tip, SURFACE_MEMORY, SURFACE_RESOLUTION);
+        self.surface = SurfaceTracker::new(p.frame, p.constrained, obs.tip, SURFACE_MEMORY, SURFACE_RESOLUTION);
         let phase = Phase::Contact {
             offset,
             anchor: obs.tip,
             integral: 0.0,
-            surface,
         };
         self.enter(seg, phase, obs, cmd);
         self.hysteresis.reset(ContactMode::Contact);
@@ -229,7 +236,6 @@ impl ProgramReplay {
             offset,
             anchor,
             mut integral,
-            mut surface,
         }) = self.phase
         else {
             return Flow::Continue;
@@ -252,18 +258,17 @@ impl ProgramReplay {
         // Never command less than the contact threshold while in contact (the
         // executor must not lose the contact by itself), without winding up.
         integral = integral.max(self.f_on - wanted);
-        surface.update(dt, &obs.tip);
+        self.surface.update(dt, &obs.tip);
         let along = free * (v - offset * db);
         cmd.setpoint = Setpoint {
             position: free * (x + offset * (1.0 - b)) + constrained * anchor,
-            velocity: along + surface.follow(&along),
+            velocity: along + self.surface.follow(&along),
             force: -p.normal * (wanted + integral).max(self.f_on),
         };
         self.phase = Some(Phase::Contact {
             offset,
             anchor,
             integral,
-            surface,
         });
         if tau < p.release {
             return Flow::Continue;

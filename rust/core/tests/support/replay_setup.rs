@@ -106,15 +106,15 @@ pub fn score(program: &TaskProgram, env: &Environment, tr: &Trace) -> Score {
         .find(|&i| tr.penetration[i] > 0.0)
         .unwrap_or(a);
     let (mut se, mut sum, mut losses, mut below) = (0.0, 0.0, 0, 0);
-    for i in a..=b {
+    for (i, &f) in fnormal.iter().enumerate().take(b + 1).skip(a) {
         let tau = seg.t_start + (tr.t[i] - tr.t[a]);
         let j = prof.t.partition_point(|&x| x <= tau).clamp(1, prof.t.len() - 1);
         let s = ((tau - prof.t[j - 1]) / (prof.t[j] - prof.t[j - 1])).clamp(0.0, 1.0);
         let fd = prof.force[j - 1] + s * (prof.force[j] - prof.force[j - 1]);
-        se += (fnormal[i] - fd).powi(2);
+        se += (f - fd).powi(2);
         sum += fd;
         if i > touch + 100 {
-            below = if fnormal[i] < 0.5 { below + 1 } else { 0 };
+            below = if f < 0.5 { below + 1 } else { 0 };
             if below == 5 {
                 losses += 1;
             }
