@@ -11,7 +11,7 @@ The numerics run in a Rust core (``segreplay._core``) with the GIL released.
 
 from __future__ import annotations
 
-from . import _core
+from . import _core, sim
 from .demonstration import Demonstration
 from .errors import DataError, SegreplayError
 from .estimation import (
@@ -35,5 +35,6 @@ __all__ = [
     "estimate_impedance",
     "rolling_wls",
     "rolling_wls_diagnostics",
+    "sim",
     "svd3",
 ]

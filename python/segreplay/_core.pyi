@@ -26,3 +26,26 @@ def estimate_impedance(
     derivative_order: int,
     position_noise: float | None,
 ) -> dict[str, Any]: ...
+def sim_run(
+    arm: str,
+    rigid: bool,
+    motors: NDArray[np.float64],
+    surfaces: NDArray[np.float64],
+    stiffness: NDArray[np.float64],
+    damping: NDArray[np.float64] | None,
+    frame: NDArray[np.float64],
+    b0_ratio: float,
+    joint_damping: float,
+    limits: NDArray[np.float64],
+    position: NDArray[np.float64],
+    velocity: NDArray[np.float64] | None,
+    force: NDArray[np.float64] | None,
+    q0: NDArray[np.float64],
+    qd0: NDArray[np.float64],
+    sensors: NDArray[np.float64],
+    seed: int,
+    dt: float,
+    link_substeps: int,
+    motor_substeps: int,
+) -> dict[str, Any]: ...
+def sim_tip_position(arm: str, q: NDArray[np.float64]) -> list[float]: ...

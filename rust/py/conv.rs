@@ -164,3 +164,61 @@ pub fn flatten<const R: usize>(rows: &[[f64; R]]) -> Vec<f64> {
 pub fn flatten33(rows: &[[[f64; 3]; 3]]) -> Vec<f64> {
     rows.iter().flat_map(|m| m.iter().flatten().copied()).collect()
 }
+
+/// A float64 argument of exactly `N` values (any shape with `N` elements
+/// is refused unless it is `(N,)`), e.g. a 3-vector.
+pub fn fixed<const N: usize>(py: Python<'_>, obj: &Bound<'_, PyAny>, field: &str) -> PyResult<[f64; N]> {
+    let a = f64_array(py, obj, field)?;
+    check_shape(py, &a, field, &[Some(N)], &format!("({N},)"))?;
+    let mut out = [0.0; N];
+    out.copy_from_slice(&a.data);
+    Ok(out)
+}
+
+/// A `(rows, cols)` float64 argument: checks the shape (`rows = None`: any).
+pub fn matrix<'py>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
+    field: &str,
+    rows: Option<usize>,
+    cols: usize,
+) -> PyResult<F64Array<'py>> {
+    let a = f64_array(py, obj, field)?;
+    let expected = match rows {
+        Some(r) => format!("({r},{cols})"),
+        None => format!("(N,{cols})"),
+    };
+    check_shape(py, &a, field, &[rows, Some(cols)], &expected)?;
+    Ok(a)
+}
+
+/// A run's [`Trace`](segreplay::rollout::Trace) as a dict of NumPy arrays
+/// (`q` is `(N, n)`, `tip` is `(N, 3)`, `mode` is uint32) plus `end` (str).
+pub fn trace_dict<'py>(py: Python<'py>, tr: segreplay::rollout::Trace) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    let (l, n) = (tr.len(), tr.joints());
+    let out = pyo3::types::PyDict::new(py);
+    out.set_item("end", tr.end.to_string())?;
+    out.set_item("t", to_numpy(py, tr.t, &[l])?)?;
+    for (name, v) in [
+        ("q", tr.q),
+        ("qd", tr.qd),
+        ("theta", tr.theta),
+        ("tau_j", tr.tau_j),
+        ("tau_motor", tr.tau_motor),
+    ] {
+        out.set_item(name, to_numpy(py, v, &[l, n])?)?;
+    }
+    for (name, v) in [
+        ("tip", tr.tip),
+        ("tip_velocity", tr.tip_velocity),
+        ("force", tr.force),
+        ("force_true", tr.force_true),
+        ("setpoint_position", tr.setpoint_position),
+        ("setpoint_force", tr.setpoint_force),
+    ] {
+        out.set_item(name, to_numpy(py, v, &[l, 3])?)?;
+    }
+    out.set_item("penetration", to_numpy(py, tr.penetration, &[l])?)?;
+    out.set_item("mode", to_numpy(py, tr.mode, &[l])?)?;
+    Ok(out)
+}

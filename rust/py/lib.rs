@@ -8,6 +8,7 @@
 mod conv;
 mod estimation;
 mod linalg;
+mod sim;
 
 use pyo3::prelude::*;
 
@@ -17,5 +18,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     linalg::register(m)?;
     estimation::register(m)?;
+    sim::register(m)?;
     Ok(())
 }

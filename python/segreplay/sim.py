@@ -1,0 +1,385 @@
+"""The simulated arm in closed loop: arm, environment and controller
+configurations, and :func:`run`, which executes a whole horizon of
+set-points in Rust (rapier links, flexible-joint motors, compliant contact,
+Cartesian impedance with joint-torque feedback) with the GIL released.
+
+Conventions are DESIGN.md's: SI units, base frame z up, ``force`` is the
+force the tool exerts **on the environment** (pressing down on a table is
+``fz < 0``), a surface normal points into free space.
+
+Examples
+--------
+>>> import numpy as np
+>>> from segreplay import sim
+>>> arm = sim.Arm("planar2")
+>>> tip = sim.tip_position(arm, [0.3, -1.6])
+>>> hold = np.tile(tip, (200, 1))
+>>> res = sim.run(arm, sim.Environment.free_space(), sim.Controller(), hold, q0=[0.3, -1.6])
+>>> res.t.shape, res.q.shape, res.end
+((200,), (200, 2), 'horizon reached')
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _core
+from .demonstration import check_rows
+from .errors import DataError
+from .fileio import atomic_path
+from .linalg import as_float64
+
+__all__ = [
+    "Arm",
+    "Controller",
+    "Environment",
+    "Motor",
+    "Plane",
+    "Sensors",
+    "SimResult",
+    "run",
+    "tip_position",
+]
+
+ArmName = Literal["planar2", "spatial3"]
+_JOINTS = {"planar2": 2, "spatial3": 3}
+
+
+def _finite(value: float, name: str, *, positive: bool = False, nonneg: bool = False) -> float:
+    v = float(value)
+    if not math.isfinite(v) or (positive and v <= 0.0) or (nonneg and v < 0.0):
+        need = " > 0" if positive else " >= 0" if nonneg else ""
+        raise DataError(f"{name}: must be finite{need}, got {value!r}", name)
+    return v
+
+
+def _vec(x: ArrayLike, name: str, n: int = 3) -> NDArray[np.float64]:
+    a = as_float64(x, name)
+    if a.shape != (n,):
+        raise DataError(f"{name}: expected ({n},) float64, got {a.shape}", name)
+    if not np.isfinite(a).all():
+        i = int(np.argmax(~np.isfinite(a)))
+        raise DataError(f"{name}: non-finite value at index {i}", name, i)
+    return np.ascontiguousarray(a)
+
+
+@dataclass(frozen=True)
+class Motor:
+    """One joint's motor and transmission (link-side units).
+
+    Parameters
+    ----------
+    rotor_inertia : float
+        Reflected rotor inertia B, kg·m².
+    stiffness, damping : float
+        Joint spring K_j (N·m/rad) and damper D_j (N·m·s/rad).
+    viscous : float
+        Viscous motor friction, N·m·s/rad.
+    coulomb, stiction : float
+        Kinetic and breakaway (static) Coulomb friction, N·m (stiction >= coulomb).
+    """
+
+    rotor_inertia: float = 0.05
+    stiffness: float = 5000.0
+    damping: float = 10.0
+    viscous: float = 0.0
+    coulomb: float = 0.0
+    stiction: float = 0.0
+
+    def row(self) -> list[float]:
+        return [self.rotor_inertia, self.stiffness, self.damping, self.viscous, self.coulomb, self.stiction]
+
+
+@dataclass(frozen=True)
+class Arm:
+    """The simulated arm: a preset, rigid or flexible joints, the motors.
+
+    Parameters
+    ----------
+    name : {"planar2", "spatial3"}
+        The preset (links 0.40 m and 0.35 m, shoulder 0.30 m above the base).
+    rigid : bool
+        Motor and link as one body (no joint spring; ``rotor_inertia``
+        becomes added joint inertia, torque feedback is unavailable).
+    motors : Motor or tuple of Motor
+        One motor for every joint, or one per joint.
+    """
+
+    name: ArmName = "planar2"
+    rigid: bool = False
+    motors: Motor | tuple[Motor, ...] = Motor()
+
+    def __post_init__(self) -> None:
+        if self.name not in _JOINTS:
+            raise DataError(f'arm.name: expected "planar2" or "spatial3", got {self.name!r}', "arm.name")
+        if isinstance(self.motors, tuple) and len(self.motors) != self.n:
+            raise DataError(f"arm.motors: expected {self.n} motors, got {len(self.motors)}", "arm.motors")
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return _JOINTS[self.name]
+
+    def motor_table(self) -> NDArray[np.float64]:
+        """``(n, 6)``: B, K_j, D_j, viscous, Coulomb, breakaway per joint."""
+        motors = self.motors if isinstance(self.motors, tuple) else (self.motors,) * self.n
+        return np.array([m.row() for m in motors], dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class Plane:
+    """A compliant plane: ``point`` on it, unit ``normal`` into free space,
+    ``stiffness`` N/m, ``damping`` N·s/m, Coulomb ``friction`` μ."""
+
+    point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    normal: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    stiffness: float = 2e4
+    damping: float = 50.0
+    friction: float = 0.3
+
+    def row(self) -> list[float]:
+        return [*self.point, *self.normal, self.stiffness, self.damping, self.friction]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "shape": "plane",
+            "point": list(self.point),
+            "normal": list(self.normal),
+            "stiffness": self.stiffness,
+            "damping": self.damping,
+            "friction": self.friction,
+        }
+
+    @staticmethod
+    def from_dict(d: Any, where: str) -> Plane:
+        if not isinstance(d, dict):
+            raise DataError(f"{where}: expected an object, got {type(d).__name__}", where)
+        if d.get("shape", "plane") != "plane":
+            raise DataError(
+                f'{where}.shape: only "plane" is supported, got {d.get("shape")!r}', f"{where}.shape"
+            )
+        unknown = set(d) - {"shape", "point", "normal", "stiffness", "damping", "friction"}
+        if unknown:
+            raise DataError(f"{where}: unknown keys {sorted(unknown)}", where)
+        table = Plane()
+        try:
+            point = tuple(float(v) for v in d.get("point", table.point))
+            normal = tuple(float(v) for v in d.get("normal", table.normal))
+        except (TypeError, ValueError) as e:
+            raise DataError(f"{where}: point and normal must be lists of 3 numbers ({e})", where) from e
+        if len(point) != 3 or len(normal) != 3:
+            raise DataError(f"{where}: point and normal must have 3 entries", where)
+        values = {}
+        for key in ("stiffness", "damping", "friction"):
+            v = d.get(key, getattr(table, key))
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise DataError(f"{where}.{key}: expected a number, got {v!r}", f"{where}.{key}")
+            values[key] = float(v)
+        return Plane(point, normal, **values)
+
+
+@dataclass(frozen=True)
+class Environment:
+    """The surfaces the tool can touch (default: the table ``z = 0``,
+    2e4 N/m, 50 N·s/m, μ = 0.3). JSON: DESIGN.md's environment format."""
+
+    surfaces: tuple[Plane, ...] = (Plane(),)
+
+    @staticmethod
+    def free_space() -> Environment:
+        return Environment(())
+
+    def to_json(self) -> str:
+        return json.dumps({"surfaces": [s.to_dict() for s in self.surfaces]}, indent=2)
+
+    @staticmethod
+    def from_json(text: str) -> Environment:
+        try:
+            doc = json.loads(text)
+        except json.JSONDecodeError as e:
+            raise DataError(f"environment: invalid JSON ({e})", "environment") from e
+        if not isinstance(doc, dict) or not isinstance(doc.get("surfaces"), list):
+            raise DataError('environment: expected {"surfaces": [...]}', "surfaces")
+        return Environment(tuple(Plane.from_dict(s, f"surfaces[{i}]") for i, s in enumerate(doc["surfaces"])))
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        with atomic_path(path) as tmp:
+            tmp.write_text(self.to_json() + "\n")
+
+    @staticmethod
+    def load(path: str | os.PathLike[str]) -> Environment:
+        return Environment.from_json(Path(path).read_text())
+
+    def table(self) -> NDArray[np.float64]:
+        return np.array([s.row() for s in self.surfaces], dtype=np.float64).reshape(-1, 9)
+
+
+@dataclass(frozen=True)
+class Controller:
+    """Cartesian impedance with joint-torque feedback and safety limits.
+
+    Parameters
+    ----------
+    stiffness : (3,) N/m
+        Stiffness along each task-frame axis (low along a constrained
+        direction = force control).
+    damping : (3,) N·s/m or None
+        Damping per axis; ``None``: critical for the arm's apparent mass at
+        ``q0`` along each axis.
+    frame : (3, 3)
+        Rotation whose columns are the task-frame axes (base frame).
+    b0_ratio : float
+        B₀/B in (0, 1]: 1 switches torque feedback off, 0.2 is B₀ = B/5.
+    joint_damping : float
+        Diagonal joint damping, N·m·s/rad.
+    torque_limit, force_limit, tip_speed_limit, joint_speed_limit : float
+        Saturation (N·m) and stop limits (N, m/s, rad/s); ``inf`` disables.
+    """
+
+    stiffness: tuple[float, float, float] = (1000.0, 1000.0, 1000.0)
+    damping: tuple[float, float, float] | None = None
+    frame: tuple[tuple[float, ...], ...] = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    b0_ratio: float = 1.0
+    joint_damping: float = 0.0
+    torque_limit: float = math.inf
+    force_limit: float = math.inf
+    tip_speed_limit: float = math.inf
+    joint_speed_limit: float = math.inf
+
+
+@dataclass(frozen=True)
+class Sensors:
+    """Sensor noise (standard deviations) and the force sensor's bias."""
+
+    force_noise: float = 0.0
+    force_bias: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    angle_noise: float = 0.0
+    torque_noise: float = 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class SimResult:
+    """The trace of a run, one row per 1 kHz tick (row i: measurement at
+    ``t[i]``, the command held over the next period, ground truth at ``t[i]``).
+
+    ``q, qd, theta, tau_j, tau_motor`` are ``(N, n)``; ``tip, tip_velocity``
+    (from the measured q), ``force`` (measured), ``force_true``,
+    ``setpoint_position``, ``setpoint_force`` are ``(N, 3)``;
+    ``penetration`` is ``(N,)``; ``mode`` ``(N,)`` uint32; ``end`` says why
+    the run ended.
+    """
+
+    t: NDArray[np.float64]
+    q: NDArray[np.float64]
+    qd: NDArray[np.float64]
+    theta: NDArray[np.float64]
+    tau_j: NDArray[np.float64]
+    tau_motor: NDArray[np.float64]
+    tip: NDArray[np.float64]
+    tip_velocity: NDArray[np.float64]
+    force: NDArray[np.float64]
+    force_true: NDArray[np.float64]
+    penetration: NDArray[np.float64]
+    setpoint_position: NDArray[np.float64]
+    setpoint_force: NDArray[np.float64]
+    mode: NDArray[np.uint32]
+    end: str = field(default="")
+
+
+def tip_position(arm: Arm, q: ArrayLike) -> NDArray[np.float64]:
+    """The tool tip of ``arm`` at joint angles ``q`` (base frame, m)."""
+    return np.array(_core.sim_tip_position(arm.name, _vec(q, "q", arm.n)))
+
+
+def run(
+    arm: Arm,
+    env: Environment,
+    controller: Controller,
+    position: ArrayLike,
+    velocity: ArrayLike | None = None,
+    force: ArrayLike | None = None,
+    *,
+    q0: ArrayLike | None = None,
+    qd0: ArrayLike | None = None,
+    sensors: Sensors = Sensors(),
+    seed: int = 0,
+    dt: float = 1e-3,
+    link_substeps: int = 1,
+    motor_substeps: int = 10,
+) -> SimResult:
+    """Run the closed loop over per-tick set-points (one row per ``dt``).
+
+    Parameters
+    ----------
+    position, velocity, force : (N, 3)
+        Desired tip position (m), velocity (m/s; zero if None) and the
+        feed-forward force on the environment (N; zero if None).
+    q0, qd0 : (n,)
+        Start state (default: ``(0.3, -1.6)``, tip 8 cm above the table;
+        rest). Flexible joints start pre-loaded by gravity.
+    seed : int
+        Seed of the sensor noise.
+
+    Raises
+    ------
+    DataError
+        Naming the field, for any bad input (shapes, non-finite values,
+        invalid parameters).
+    """
+    n = arm.n
+    pos = check_rows(position, "position", None, 3)
+    vel = None if velocity is None else check_rows(velocity, "velocity", len(pos), 3)
+    frc = None if force is None else check_rows(force, "force", len(pos), 3)
+    default_q0 = [0.3, -1.6] if n == 2 else [0.0, 0.3, -1.6]
+    q0a = _vec(default_q0 if q0 is None else q0, "q0", n)
+    qd0a = _vec(np.zeros(n) if qd0 is None else qd0, "qd0", n)
+    c = controller
+    stiffness = _vec(c.stiffness, "controller.stiffness")
+    damping = None if c.damping is None else _vec(c.damping, "controller.damping")
+    frame = as_float64(c.frame, "controller.frame")
+    if frame.shape != (3, 3):
+        raise DataError(f"controller.frame: expected (3,3) float64, got {frame.shape}", "controller.frame")
+    limits = np.array(
+        [c.torque_limit, c.force_limit, c.tip_speed_limit, c.joint_speed_limit], dtype=np.float64
+    )
+    s = sensors
+    sensor_row = np.array(
+        [s.force_noise, *_vec(s.force_bias, "sensors.force_bias"), s.angle_noise, s.torque_noise],
+        dtype=np.float64,
+    )
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+        raise DataError(f"seed: expected a non-negative int, got {seed!r}", "seed")
+    for name, v in (("link_substeps", link_substeps), ("motor_substeps", motor_substeps)):
+        if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or v < 1:
+            raise DataError(f"{name}: expected an int >= 1, got {v!r}", name)
+    out = _core.sim_run(
+        arm.name,
+        arm.rigid,
+        arm.motor_table(),
+        env.table(),
+        stiffness,
+        damping,
+        np.ascontiguousarray(frame),
+        _finite(c.b0_ratio, "controller.b0_ratio", positive=True),
+        _finite(c.joint_damping, "controller.joint_damping", nonneg=True),
+        limits,
+        pos,
+        vel,
+        frc,
+        q0a,
+        qd0a,
+        sensor_row,
+        int(seed),
+        _finite(dt, "dt", positive=True),
+        int(link_substeps),
+        int(motor_substeps),
+    )
+    return SimResult(**out)
