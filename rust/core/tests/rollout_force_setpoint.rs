@@ -35,7 +35,11 @@ fn press_converges_to_ten_newtons_without_bouncing() {
     let p = press(2.5, MotorParams::default(), 1.0, |_| 10.0);
     let tr = &p.trace;
     let touch = p.first_touch;
-    let switched = tr.mode.iter().position(|&m| m == PRESS).expect("switches to force control");
+    let switched = tr
+        .mode
+        .iter()
+        .position(|&m| m == PRESS)
+        .expect("switches to force control");
     println!(
         "first touch at {:.3} s, force control from {:.3} s (d_n = {:.0} N·s/m)",
         tr.t[touch], tr.t[switched], p.d_n

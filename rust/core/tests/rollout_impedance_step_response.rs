@@ -78,7 +78,10 @@ fn planar2_closed_loop_steps_settle() {
                 100.0 * overshoot,
                 100.0 * final_error
             );
-            assert!(settle <= 1.2 * predicted + 5e-3, "k = {k}, {name}: settled after {settle} s");
+            assert!(
+                settle <= 1.2 * predicted + 5e-3,
+                "k = {k}, {name}: settled after {settle} s"
+            );
             assert!(overshoot < 0.03, "k = {k}, {name}: overshoot {overshoot}");
             assert!(final_error < 0.02, "k = {k}, {name}: final error {final_error}");
         }

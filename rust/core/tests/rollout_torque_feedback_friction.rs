@@ -46,7 +46,11 @@ fn ramp_error(coulomb: f64, ratio: f64) -> (f64, f64) {
     };
     let p = press(0.9 + HOLD + RAMP + 0.1, motor, ratio, set_force);
     let tr = &p.trace;
-    let t_touch = tr.t[tr.mode.iter().position(|&m| m == rollout_setup::PRESS).expect("touches")];
+    let t_touch = tr.t[tr
+        .mode
+        .iter()
+        .position(|&m| m == rollout_setup::PRESS)
+        .expect("touches")];
     let (mut sum, mut worst, mut count) = (0.0, 0.0f64, 0);
     for i in 0..tr.len() {
         let s = tr.t[i] - t_touch;
@@ -70,11 +74,7 @@ fn torque_feedback_cuts_the_peak_friction_force_error_threefold() {
     println!("normal-force error over the 5 → 15 N ramp (mean / worst):");
     println!("  no friction:  feedback off {ideal_off:.4} N, on {ideal_on:.4} N");
     println!("  1 N·m:        feedback off {off:.4} / {off_worst:.3} N, on (B₀ = B/5) {on:.4} / {on_worst:.3} N");
-    println!(
-        "  ratio off/on: peak {:.2}, mean {:.2}",
-        off_worst / on_worst,
-        off / on
-    );
+    println!("  ratio off/on: peak {:.2}, mean {:.2}", off_worst / on_worst, off / on);
     assert!(off_worst > 1.0, "friction must matter without feedback ({off_worst} N)");
     assert!(
         on_worst <= off_worst / 3.0,

@@ -18,7 +18,12 @@ use crate::error::{CoreError, Result};
 /// the controller's safety latches a stop (that tick is recorded and its
 /// holding torque commanded). Fails on mismatched joint counts, or when the
 /// driver refuses a command (the trace keeps the rows so far).
-pub fn run<D, S>(driver: &mut D, controller: &mut ArmController, supervisor: &mut S, trace: &mut Trace) -> Result<RunEnd>
+pub fn run<D, S>(
+    driver: &mut D,
+    controller: &mut ArmController,
+    supervisor: &mut S,
+    trace: &mut Trace,
+) -> Result<RunEnd>
 where
     D: Driver + ?Sized,
     S: Supervisor + ?Sized,

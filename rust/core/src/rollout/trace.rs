@@ -124,7 +124,13 @@ impl Trace {
     /// Drops the unused rows (after a run that ended early).
     pub fn truncate(&mut self) {
         let (l, n) = (self.len, self.n);
-        for v in [&mut self.q, &mut self.qd, &mut self.theta, &mut self.tau_j, &mut self.tau_motor] {
+        for v in [
+            &mut self.q,
+            &mut self.qd,
+            &mut self.theta,
+            &mut self.tau_j,
+            &mut self.tau_motor,
+        ] {
             v.truncate(l * n);
         }
         for v in [

@@ -203,8 +203,15 @@ pub fn press(seconds: f64, motor: MotorParams, ratio: f64, force: impl Fn(f64) -
     let mut sup = GuardedPress::new(normal, 0.1, approach, press_gains, force);
     let ticks = (seconds / 1e-3) as usize;
     let mut trace = Trace::with_capacity(2, ticks);
-    assert_eq!(run(&mut plant, &mut ctrl, &mut sup, &mut trace).unwrap(), RunEnd::Horizon);
-    let first_touch = trace.penetration.iter().position(|&p| p > 0.0).expect("the tip touches the table");
+    assert_eq!(
+        run(&mut plant, &mut ctrl, &mut sup, &mut trace).unwrap(),
+        RunEnd::Horizon
+    );
+    let first_touch = trace
+        .penetration
+        .iter()
+        .position(|&p| p > 0.0)
+        .expect("the tip touches the table");
     Press {
         trace,
         first_touch,
