@@ -17,6 +17,7 @@ use super::conv::{mat_to_rapier, pose_to_rapier, vec_from_rapier, vec_to_rapier}
 use crate::error::{CoreError, Result};
 use crate::model::{ArmModel, JointVector, MAX_JOINTS};
 use nalgebra::Vector3;
+use rapier3d_f64::math::Rotation;
 use rapier3d_f64::parry::mass_properties::MassProperties;
 use rapier3d_f64::prelude::{
     MultibodyJointHandle, PhysicsWorld, RevoluteJointBuilder, RigidBodyBuilder, RigidBodyHandle,
@@ -29,7 +30,8 @@ const REVOLUTE_COORD: usize = 3;
 pub(crate) struct RapierArm {
     world: PhysicsWorld,
     n: usize,
-    base: RigidBodyHandle,
+    /// The fixed base body's orientation (it never moves).
+    base_rotation: Rotation,
     bodies: [RigidBodyHandle; MAX_JOINTS],
     joints: [MultibodyJointHandle; MAX_JOINTS],
     /// Joint axes in the parent body's frame.
@@ -99,10 +101,19 @@ impl RapierArm {
             *d = mb.link(i + 1).ok_or_else(|| internal("missing link"))?.assembly_id();
         }
         mb.damping_mut().fill(0.0);
+        // Without colliders there is nothing for continuous collision
+        // detection to do; 0 skips its per-step bookkeeping (no effect on the
+        // dynamics).
+        world.integration_parameters.max_ccd_substeps = 0;
+        let base_rotation = world
+            .bodies
+            .get(base)
+            .map(|rb| rb.position().rotation)
+            .unwrap_or_default();
         Ok(RapierArm {
             world,
             n,
-            base,
+            base_rotation,
             bodies,
             joints,
             axes,
@@ -170,28 +181,37 @@ impl RapierArm {
     /// Advances one step under joint torques `tau` (N·m) and a force `f_tip`
     /// (N, world) on the last link at the world point `tip`.
     pub(crate) fn step(&mut self, tau: &JointVector, f_tip: &Vector3<f64>, tip: &Vector3<f64>) {
+        // Loads go on the links only: a torque on the fixed base body does
+        // nothing (rapier ignores loads on non-dynamic bodies), and touching
+        // it through `get_mut` would only add it to rapier's modified-body
+        // list that the next step must process.
         let bodies = &mut self.world.bodies;
-        for h in self.bodies[..self.n].iter().chain(std::iter::once(&self.base)) {
+        for h in &self.bodies[..self.n] {
             if let Some(rb) = bodies.get_mut(*h) {
                 rb.reset_forces(false);
                 rb.reset_torques(false);
             }
         }
         for i in 0..self.n {
-            let parent = if i == 0 { self.base } else { self.bodies[i - 1] };
-            let Some(rotation) = bodies.get(parent).map(|rb| rb.position().rotation) else {
+            let Some(rotation) = (if i == 0 {
+                Some(self.base_rotation)
+            } else {
+                bodies.get(self.bodies[i - 1]).map(|rb| rb.position().rotation)
+            }) else {
                 continue;
             };
             let torque = rotation * vec_to_rapier(&(self.axes[i] * tau[i]));
             if let Some(rb) = bodies.get_mut(self.bodies[i]) {
-                rb.add_torque(torque, true);
+                rb.add_torque(torque, false);
             }
-            if let Some(rb) = bodies.get_mut(parent) {
-                rb.add_torque(-torque, true);
+            if i > 0 {
+                if let Some(rb) = bodies.get_mut(self.bodies[i - 1]) {
+                    rb.add_torque(-torque, false);
+                }
             }
         }
         if let Some(rb) = bodies.get_mut(self.bodies[self.n - 1]) {
-            rb.add_force_at_point(vec_to_rapier(f_tip), vec_to_rapier(tip), true);
+            rb.add_force_at_point(vec_to_rapier(f_tip), vec_to_rapier(tip), false);
         }
         self.world.step();
     }

@@ -1,0 +1,58 @@
+//! Criterion bench of the closed loop (`cargo bench -p segreplay --bench rollout`):
+//! simulation + controller ticks per second for planar2 pressing 10 N on the
+//! default table (2e4 N/m) with flexible joints (the default motors) and with
+//! rigid joints, at 1 ms per tick. Real-time factor = ticks/s ÷ 1000.
+//! One iteration = reset + 1000 ticks of `rollout::run` (approach, touch,
+//! press: the arm starts 1 mm above the table).
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use nalgebra::Vector3;
+use segreplay::control::{ArmController, CartesianImpedance, ImpedanceGains, Safety, SafetyLimits, TorqueFeedback};
+use segreplay::model::{ArmModel, JointVector};
+use segreplay::rollout::{run, ArraySetpoints, Trace};
+use segreplay::sim::{MotorParams, Plant, PlantConfig};
+use std::hint::black_box;
+
+const TICKS: usize = 1000;
+
+fn bench_rollout(c: &mut Criterion) {
+    let arm = ArmModel::planar2();
+    // Elbow up with the tip 1 mm above the table at x ≈ 0.47 m.
+    let q0 = arm.joint_vector("q0", &[0.10881, -1.47134]).expect("two joints");
+    let tip = arm.tip_position(&q0);
+    let positions: Vec<f64> = (0..TICKS).flat_map(|_| [tip.x, tip.y, tip.z]).collect();
+    let forces: Vec<f64> = (0..TICKS).flat_map(|_| [0.0, 0.0, -10.0]).collect();
+    let gains = ImpedanceGains::try_new(nalgebra::Matrix3::identity(), [1000.0, 1000.0, 0.0], [60.0, 0.0, 240.0])
+        .expect("valid gains");
+    let mut g = c.benchmark_group("rollout");
+    g.throughput(Throughput::Elements(TICKS as u64));
+    for (name, motor) in [
+        ("planar2_press_flexible", MotorParams::default()),
+        ("planar2_press_rigid", MotorParams::ideal()),
+    ] {
+        let config = PlantConfig {
+            motors: vec![motor; 2],
+            ..PlantConfig::new(2)
+        };
+        let mut plant = Plant::new(arm.clone(), config).expect("valid plant");
+        let safety = Safety::try_new(SafetyLimits::unlimited(), 2).expect("valid limits");
+        let impedance = CartesianImpedance::new(arm.clone(), gains);
+        let mut ctrl = ArmController::try_new(impedance, TorqueFeedback::off(2), safety).expect("2 joints");
+        let mut trace = Trace::with_capacity(2, TICKS);
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                plant.reset(&q0, &JointVector::zeros()).expect("finite state");
+                let mut sp = ArraySetpoints::try_new(&positions, None, Some(&forces)).expect("valid arrays");
+                run(&mut plant, &mut ctrl, &mut sp, &mut trace).expect("runs");
+                black_box(Trace::row3(&trace.force_true, TICKS - 1))
+            })
+        });
+        // The press reached the table (checked once, outside the timing).
+        let f: Vector3<f64> = Trace::row3(&trace.force_true, TICKS - 1);
+        assert!(f.z < -5.0, "{name}: the tip presses on the table ({f:?})");
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_rollout);
+criterion_main!(benches);
