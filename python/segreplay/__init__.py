@@ -11,7 +11,7 @@ The numerics run in a Rust core (``segreplay._core``) with the GIL released.
 
 from __future__ import annotations
 
-from . import _core, datasets
+from . import _core, datasets, sim
 from .demonstration import Demonstration
 from .errors import DataError, SegreplayError
 from .estimation import (
@@ -50,6 +50,7 @@ __all__ = [
     "rolling_wls",
     "rolling_wls_diagnostics",
     "segment",
+    "sim",
     "simulate_demonstration",
     "simulate_teacher",
     "svd3",

@@ -11,6 +11,7 @@ mod linalg;
 mod program;
 mod replay;
 mod teacher;
+mod sim;
 
 use pyo3::prelude::*;
 
@@ -23,5 +24,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     program::register(m)?;
     replay::register(m)?;
     teacher::register(m)?;
+    sim::register(m)?;
     Ok(())
 }
