@@ -126,7 +126,7 @@ def test_errors_are_one_line_and_leave_no_output(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     monkeypatch.chdir(tmp_path)
-    (tmp_path / "bad_env.json").write_text('{"surfaces": []}')
+    (tmp_path / "bad_env.json").write_text('{"surfaces": [{"shape": "sphere"}]}')
     argv = [a.format(prog=demo_dir / "program.json", bad_env=tmp_path / "bad_env.json") for a in argv]
     assert main(["-q", *argv]) == 1
     err = capsys.readouterr().err.strip().splitlines()

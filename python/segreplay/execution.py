@@ -23,6 +23,7 @@ from . import _core
 from .errors import DataError
 from .fileio import atomic_path
 from .program import TaskProgram
+from .sim import Environment
 
 __all__ = [
     "MODES",
@@ -109,28 +110,29 @@ def choose_arm(program: TaskProgram) -> Literal["planar2", "spatial3"]:
 
 
 def _env_dict(env: Any, program: TaskProgram | None = None) -> dict[str, Any]:
-    """``env`` (None, a dict, a JSON file path, or an object with ``to_dict()``)
-    as the environment dict; ``None`` is the program's demonstrated environment."""
+    """``env`` as the environment dict, validated by :class:`segreplay.sim.Environment`:
+    ``None`` (the program's demonstrated environment), an ``Environment``, a dict
+    in DESIGN.md's JSON form, or the path of such a JSON file."""
     if env is None:
         return demonstrated_environment(program) if program is not None else default_environment()
-    if isinstance(env, (str, os.PathLike)):
+    if isinstance(env, Environment):
+        text = env.to_json()
+    elif isinstance(env, (str, os.PathLike)):
         try:
             text = Path(env).read_text(encoding="utf-8")
         except OSError as e:
             raise DataError(f"env: cannot read {os.fspath(env)!r}: {e.strerror}", "env") from None
+    elif isinstance(env, Mapping):
         try:
-            env = json.loads(text)
-        except json.JSONDecodeError as e:
-            raise DataError(
-                f"env: {os.fspath(env)!r} is not valid JSON ({e.msg}, line {e.lineno})", "env"
-            ) from None
-    elif hasattr(env, "to_dict"):
-        env = env.to_dict()
-    if not isinstance(env, Mapping) or not isinstance(env.get("surfaces"), list) or not env["surfaces"]:
+            text = json.dumps(env, allow_nan=False)
+        except (TypeError, ValueError) as e:
+            raise DataError(f"env: not JSON-able ({e})", "env") from None
+    else:
         raise DataError(
-            'env: expected {"surfaces": [{"shape": "plane", ...}, ...]} with at least one surface', "env"
+            f"env: expected a dict, a JSON path or an Environment, got {type(env).__name__}", "env"
         )
-    return dict(env)
+    parsed: dict[str, Any] = json.loads(Environment.from_json(text).to_json())
+    return parsed
 
 
 @dataclass(frozen=True, eq=False)
@@ -385,7 +387,7 @@ def evaluate(
         reached += 1
         a, b = int(rows[0]), int(rows[-1])
         seg_normal = _unit(seg.normal)
-        n = max(normals, key=lambda m: float(m @ seg_normal))
+        n = max(normals, key=lambda m: float(m @ seg_normal)) if normals else seg_normal
         fn = -(trace.f_true @ n)
         touching = np.flatnonzero(trace.penetration[previous_end : b + 1] > 0.0)
         touch = previous_end + int(touching[0]) if touching.size else a
