@@ -307,3 +307,18 @@ pub fn trace_dict<'py>(py: Python<'py>, tr: segreplay::rollout::Trace) -> PyResu
     out.set_item("mode", to_numpy(py, tr.mode, &[l])?)?;
     Ok(out)
 }
+
+/// The arm preset named `name` (`"planar2"` or `"spatial3"`).
+pub fn arm_model(py: Python<'_>, name: &str) -> PyResult<segreplay::model::ArmModel> {
+    use segreplay::model::ArmModel;
+    match name {
+        "planar2" => Ok(ArmModel::planar2()),
+        "spatial3" => Ok(ArmModel::spatial3()),
+        other => Err(data_error(
+            py,
+            format!("arm: expected \"planar2\" or \"spatial3\", got {other:?}"),
+            "arm",
+            None,
+        )),
+    }
+}

@@ -5,26 +5,13 @@
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use segreplay::control::SafetyLimits;
-use segreplay::model::{ArmModel, JointVector};
+use segreplay::model::JointVector;
 use segreplay::replay::{replay, start_pose, ReplayConfig, ReplayMode, ReplaySetup};
 use segreplay::rollout::RunEnd;
 use segreplay::sim::{MotorParams, Plant, PlantConfig, SensorConfig};
 
 use crate::conv::program::{environment_from_dict, program_from_dict};
-use crate::conv::{data_error, to_numpy, IntoPyResult};
-
-fn arm_model(py: Python<'_>, name: &str) -> PyResult<ArmModel> {
-    match name {
-        "planar2" => Ok(ArmModel::planar2()),
-        "spatial3" => Ok(ArmModel::spatial3()),
-        other => Err(data_error(
-            py,
-            format!("arm: expected \"planar2\" or \"spatial3\", got {other:?}"),
-            "arm",
-            None,
-        )),
-    }
-}
+use crate::conv::{arm_model, data_error, to_numpy, IntoPyResult};
 
 fn config_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<ReplayConfig> {
     let mut c = ReplayConfig::default();

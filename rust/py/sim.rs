@@ -13,7 +13,7 @@ use segreplay::rollout::{run, ArraySetpoints, Trace};
 use segreplay::sim::{Environment, MotorParams, Plant, PlantConfig, SensorConfig, Surface};
 use segreplay::{CoreError, Result};
 
-use crate::conv::{check_shape, data_error, f64_array, fixed, matrix, opt_f64_array, trace_dict, IntoPyResult};
+use crate::conv::{arm_model, check_shape, f64_array, fixed, matrix, opt_f64_array, trace_dict, IntoPyResult};
 
 /// Everything but the arrays, checked and ready to build from.
 struct Spec {
@@ -70,19 +70,6 @@ fn build(spec: &Spec) -> Result<(Plant, ArmController)> {
         CartesianImpedance::new(spec.arm.clone(), gains).with_joint_damping(JointVector::from_element(d))?;
     let safety = Safety::try_new(spec.limits, n)?;
     Ok((plant, ArmController::try_new(impedance, feedback, safety)?))
-}
-
-fn arm_model(py: Python<'_>, name: &str) -> PyResult<ArmModel> {
-    match name {
-        "planar2" => Ok(ArmModel::planar2()),
-        "spatial3" => Ok(ArmModel::spatial3()),
-        other => Err(data_error(
-            py,
-            format!("arm: expected \"planar2\" or \"spatial3\", got {other:?}"),
-            "arm",
-            None,
-        )),
-    }
 }
 
 /// Runs the closed loop over the set-point arrays; a dict of arrays.
