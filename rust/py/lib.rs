@@ -10,8 +10,8 @@ mod estimation;
 mod linalg;
 mod program;
 mod replay;
-mod teacher;
 mod sim;
+mod teacher;
 
 use pyo3::prelude::*;
 
