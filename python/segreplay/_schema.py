@@ -59,7 +59,7 @@ SCHEMA_KEYS: dict[str, tuple[str, ...]] = {
     "segment (free)": FREE_KEYS,
     "segment (contact)": CONTACT_KEYS,
     "path": ("t", "p"),
-    "force_profile": ("t", "force"),
+    "force_profile": ("t", "force", "directions"),
     **{f"exit ({k})": v for k, v in EXIT_KEYS.items()},
 }
 

@@ -64,6 +64,27 @@ def _path(x: Any, field: str, t_start: float, t_end: float) -> Path:
     return Path(t=t, p=pts)
 
 
+def _forces(x: Any, field: str, m: int) -> Array:
+    if not isinstance(x, list | tuple | np.ndarray) or len(x) != m:
+        raise _fail(field, f"expected {m} numbers (one per time)")
+    return np.array([_num(v, f"{field}[{i}]", 0.0) for i, v in enumerate(x)], dtype=np.float64)
+
+
+def _force_profile(x: Any, field: str, t_start: float, t_end: float, n_dirs: int) -> ForceProfile:
+    fp = _obj(x, field, SCHEMA_KEYS["force_profile"])
+    t = _times(fp["t"], f"{field}.t", t_start, t_end)
+    force = _forces(fp["force"], f"{field}.force", len(t))
+    rows = fp["directions"]
+    if not isinstance(rows, list | tuple | np.ndarray) or len(rows) != n_dirs:
+        raise _fail(f"{field}.directions", f"expected {n_dirs} rows (one per constrained direction)")
+    dirs = np.array([_forces(r, f"{field}.directions[{c}]", len(t)) for c, r in enumerate(rows)]).reshape(
+        n_dirs, len(t)
+    )
+    if not np.array_equal(dirs[0], force):
+        raise _fail(f"{field}.directions[0]", "must equal force (the normal comes first)")
+    return ForceProfile(t, force, dirs)
+
+
 def _exit(x: Any, field: str) -> Exit:
     if not isinstance(x, dict):
         raise _fail(field, f"expected an object, got {type(x).__name__}")
@@ -104,13 +125,20 @@ class Path:
 
 @dataclass(frozen=True, eq=False)
 class ForceProfile:
-    """The demonstrated normal force: ``t`` (M,) s; ``force`` (M,) N pushed into the surface, ≥ 0."""
+    """The demonstrated contact force.
+
+    ``t`` (M,) s; ``force`` (M,) N pushed into the surface along the normal,
+    ≥ 0; ``directions`` (c, M) N, the force pushed along each constrained
+    direction into its surface (an edge has two rows), ≥ 0, in the order of
+    the segment's ``constrained_directions``: row 0 equals ``force``.
+    """
 
     t: Array
     force: Array
+    directions: Array
 
     def to_dict(self) -> dict[str, Any]:
-        return {"t": self.t.tolist(), "force": self.force.tolist()}
+        return {"t": self.t.tolist(), "force": self.force.tolist(), "directions": self.directions.tolist()}
 
 
 ExitType = Literal["force_above", "force_below", "path_end", "time"]
@@ -239,14 +267,9 @@ class Segment:
         ident = x["identified"]
         if not isinstance(ident, bool):
             raise _fail(f"{field}.identified", f"expected true or false, got {ident!r}")
-        fp = _obj(x["force_profile"], f"{field}.force_profile", ("t", "force"))
-        ft = _times(fp["t"], f"{field}.force_profile.t", t0, t1)
-        fv = fp["force"]
-        if not isinstance(fv, list | tuple) or len(fv) != len(ft):
-            raise _fail(f"{field}.force_profile.force", f"expected {len(ft)} numbers (one per time)")
-        force = np.array([_num(v, f"{field}.force_profile.force[{i}]", 0.0) for i, v in enumerate(fv)])
+        profile = _force_profile(x["force_profile"], f"{field}.force_profile", t0, t1, len(dirs))
         tang = _path(x["tangential_path"], f"{field}.tangential_path", t0, t1)
-        return cls("contact", t0, t1, path, ex, normal, dirs, k, ks, ident, ForceProfile(ft, force), tang)
+        return cls("contact", t0, t1, path, ex, normal, dirs, k, ks, ident, profile, tang)
 
 
 @dataclass(frozen=True)

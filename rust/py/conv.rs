@@ -218,6 +218,7 @@ pub fn program_dict<'py>(
             let fp = PyDict::new(py);
             fp.set_item("t", c.force_profile.t.clone())?;
             fp.set_item("force", c.force_profile.force.clone())?;
+            fp.set_item("directions", c.force_profile.directions.clone())?;
             d.set_item("force_profile", fp)?;
             d.set_item("tangential_path", path_dict(&c.tangential_path)?)?;
         }

@@ -27,6 +27,16 @@ fn edge_has_two_constrained_directions() {
             assert!(angle_deg(&d, &surf.normal) < 2.0, "seed {seed} surface {k}: {d:?}");
             let rel = c.direction_stiffness[k] / surf.stiffness - 1.0;
             assert!(rel.abs() < 0.25, "seed {seed} surface {k}: {rel}");
+            // The force pushed into each surface is recorded for the executor.
+            let row = &c.force_profile.directions[k];
+            let mut mid: Vec<f64> = row[row.len() / 4..3 * row.len() / 4].to_vec();
+            mid.sort_by(f64::total_cmp);
+            assert!(
+                mid[mid.len() / 2] > 1.0,
+                "seed {seed} surface {k}: push {}",
+                mid[mid.len() / 2]
+            );
         }
+        assert_eq!(c.force_profile.directions[0], c.force_profile.force);
     }
 }

@@ -52,6 +52,29 @@ fn broken_programs_are_refused_naming_the_field() {
             "segments[1].force_profile.force",
         ),
         (
+            |p| p.segments[1].contact.as_mut().unwrap().force_profile.directions[0][2] = -0.5,
+            "segments[1].force_profile.directions[0]",
+        ),
+        (
+            |p| p.segments[1].contact.as_mut().unwrap().force_profile.directions[0][2] += 1.0,
+            "segments[1].force_profile.directions[0]",
+        ),
+        (
+            |p| {
+                p.segments[1].contact.as_mut().unwrap().force_profile.directions[0]
+                    .pop()
+                    .map_or((), |_| ())
+            },
+            "segments[1].force_profile.directions[0]",
+        ),
+        (
+            |p| {
+                let fp = &mut p.segments[1].contact.as_mut().unwrap().force_profile;
+                fp.directions.push(fp.force.clone());
+            },
+            "segments[1].force_profile.directions",
+        ),
+        (
             |p| p.segments[1].contact.as_mut().unwrap().constrained_directions.clear(),
             "segments[1].constrained_directions",
         ),

@@ -94,6 +94,7 @@ fn segment(py: Python<'_>, d: &Bound<'_, PyAny>, field: &str) -> PyResult<Segmen
                 force_profile: ForceProfile {
                     t: get(py, &fp, "t", &fp_field)?,
                     force: get(py, &fp, "force", &fp_field)?,
+                    directions: get(py, &fp, "directions", &fp_field)?,
                 },
                 tangential_path: path(
                     py,

@@ -136,9 +136,14 @@ pub fn contact_segment(
         *d = d.map(|x| x / nd);
     }
     let normal = dirs[0];
-    let fn_series: Vec<f64> = f
+    // The force pushed into each surface (along minus its direction).
+    let series: Vec<Vec<f64>> = dirs
         .iter()
-        .map(|x| -((x[0] - bias[0]) * normal[0] + (x[1] - bias[1]) * normal[1] + (x[2] - bias[2]) * normal[2]))
+        .map(|d| {
+            f.iter()
+                .map(|x| -((x[0] - bias[0]) * d[0] + (x[1] - bias[1]) * d[1] + (x[2] - bias[2]) * d[2]))
+                .collect()
+        })
         .collect();
     let path = decimate_path(t, p, a, b, step);
     let tangential_path = tangential(&path, &dirs, &centre);
@@ -153,7 +158,7 @@ pub fn contact_segment(
             direction_stiffness: stiff,
             constrained_directions: dirs,
             identified,
-            force_profile: decimate_force(t, &fn_series, a, b, step),
+            force_profile: decimate_force(t, &series, a, b, step),
             tangential_path,
         }),
         path,

@@ -37,13 +37,22 @@ pub fn decimate_path(t: &[f64], p: &[[f64; 3]], a: usize, b: usize, step: usize)
     }
 }
 
-/// The scalar force `force[a..=b]` decimated with stride `step` (≥ 0 kept).
-pub fn decimate_force(t: &[f64], force: &[f64], a: usize, b: usize, step: usize) -> ForceProfile {
+/// The scalar forces `series[c][a..=b]` (one series per constrained
+/// direction, the normal first) decimated with stride `step` (≥ 0 kept);
+/// the profile's `force` is the first row.
+pub fn decimate_force(t: &[f64], series: &[Vec<f64>], a: usize, b: usize, step: usize) -> ForceProfile {
     let idx = kept(a, b, step);
-    let col: Vec<[f64; 1]> = force.iter().map(|&x| [x]).collect();
+    let directions: Vec<Vec<f64>> = series
+        .iter()
+        .map(|force| {
+            let col: Vec<[f64; 1]> = force.iter().map(|&x| [x]).collect();
+            idx.iter().map(|&i| box_mean(&col, i, a, b, step)[0].max(0.0)).collect()
+        })
+        .collect();
     ForceProfile {
         t: idx.iter().map(|&i| t[i]).collect(),
-        force: idx.iter().map(|&i| box_mean(&col, i, a, b, step)[0].max(0.0)).collect(),
+        force: directions.first().cloned().unwrap_or_default(),
+        directions,
     }
 }
 

@@ -59,14 +59,19 @@ pub struct Path {
     pub p: Vec<[f64; 3]>,
 }
 
-/// The demonstrated normal force: times (s) and the magnitude pushed into
-/// the surface along the segment's normal (N, ≥ 0).
+/// The demonstrated contact force: times (s), the magnitude pushed into the
+/// surface along the segment's normal (N, ≥ 0), and the force pushed along
+/// each constrained direction (an edge: one row per surface).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ForceProfile {
     /// Times, s, strictly increasing.
     pub t: Vec<f64>,
     /// Normal force pushed into the surface, N, ≥ 0.
     pub force: Vec<f64>,
+    /// One row per constrained direction (in the order of
+    /// `constrained_directions`), at the times `t`: the force pushed along
+    /// minus that direction (into its surface), N, ≥ 0. Row 0 equals `force`.
+    pub directions: Vec<Vec<f64>>,
 }
 
 /// What a contact segment knows about the constraint.
@@ -91,7 +96,7 @@ pub struct ContactData {
     /// variables, or — without those either — from the mean force alone,
     /// with stiffness 0.
     pub identified: bool,
-    /// The demonstrated normal force.
+    /// The demonstrated force, along the normal and per constrained direction.
     pub force_profile: ForceProfile,
     /// The path with its components along the constrained directions
     /// replaced by the segment's mean: the motion along the surface.

@@ -83,7 +83,7 @@ fn path(field: &str, p: &Path, t_start: f64, t_end: f64) -> Result<()> {
     Ok(())
 }
 
-fn force_profile(field: &str, fp: &ForceProfile, t_start: f64, t_end: f64) -> Result<()> {
+fn force_profile(field: &str, fp: &ForceProfile, n_dirs: usize, t_start: f64, t_end: f64) -> Result<()> {
     times(&format!("{field}.t"), &fp.t, t_start, t_end)?;
     if fp.force.len() != fp.t.len() {
         return Err(bad(
@@ -91,10 +91,34 @@ fn force_profile(field: &str, fp: &ForceProfile, t_start: f64, t_end: f64) -> Re
             format!("{} forces for {} times", fp.force.len(), fp.t.len()),
         ));
     }
-    for (i, &x) in fp.force.iter().enumerate() {
+    forces(&format!("{field}.force"), &fp.force)?;
+    if fp.directions.len() != n_dirs {
+        return Err(bad(
+            &format!("{field}.directions"),
+            format!("{} rows for {} constrained directions", fp.directions.len(), n_dirs),
+        ));
+    }
+    for (c, row) in fp.directions.iter().enumerate() {
+        let f_row = format!("{field}.directions[{c}]");
+        if row.len() != fp.t.len() {
+            return Err(bad(&f_row, format!("{} forces for {} times", row.len(), fp.t.len())));
+        }
+        forces(&f_row, row)?;
+    }
+    if fp.directions.first().is_some_and(|r| r != &fp.force) {
+        return Err(bad(
+            &format!("{field}.directions[0]"),
+            "must equal force (the normal comes first)",
+        ));
+    }
+    Ok(())
+}
+
+fn forces(field: &str, v: &[f64]) -> Result<()> {
+    for (i, &x) in v.iter().enumerate() {
         if !(x.is_finite() && x >= 0.0) {
             return Err(CoreError::data(
-                format!("{field}.force"),
+                field.to_string(),
                 Some(i),
                 format!("must be finite and >= 0, got {x}"),
             ));
@@ -162,6 +186,7 @@ fn contact(field: &str, c: &ContactData, seg: &Segment) -> Result<()> {
     force_profile(
         &format!("{field}.force_profile"),
         &c.force_profile,
+        dirs.len(),
         seg.t_start,
         seg.t_end,
     )?;
