@@ -148,3 +148,21 @@ def test_the_demonstrated_environment_is_recovered_from_the_program(program: sr.
     assert choose_arm(program) == "planar2"
     m = sr.evaluate(sr.replay(program), program)
     assert m["completed"] and m["contact_losses"] == 0 and m["force_rms_error_rel"] <= 0.10
+
+
+def test_an_edge_is_replayed_pushing_into_both_surfaces() -> None:
+    demo = datasets.synthetic_contact_task(0, scenario="edge")
+    program = sr.segment(demo)
+    (contact,) = program.contact_segments
+    assert contact.constrained_directions is not None and len(contact.constrained_directions) == 2
+    keys = ("point", "normal", "stiffness", "damping", "friction")
+    env = {"surfaces": [{k: s[k] for k in keys} for s in demo.truth["surfaces"]]}
+    trace = sr.replay(program, env=env)
+    assert trace.arm == "spatial3"
+    m = sr.evaluate(trace, program)
+    assert m["completed"] and m["contact_losses"] == 0
+    assert m["force_rms_error_rel"] <= 0.10  # both surfaces' forces against their profiles
+    rows = trace.mode == MODES.index("contact")
+    for s in demo.truth["surfaces"]:
+        pushed = -(trace.f_true[rows] @ np.asarray(s["normal"]))
+        assert np.median(pushed) > 3.0  # each wall of the edge is pushed

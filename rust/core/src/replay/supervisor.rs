@@ -59,7 +59,8 @@ enum Phase {
     Contact {
         offset: Vector3<f64>,
         anchor: Vector3<f64>,
-        integral: f64,
+        /// Force-loop integral per constrained direction, N.
+        integral: [f64; 3],
     },
     Lift {
         from: Vector3<f64>,
@@ -179,7 +180,7 @@ impl ProgramReplay {
         let phase = Phase::Contact {
             offset,
             anchor: obs.tip,
-            integral: 0.0,
+            integral: [0.0; 3],
         };
         self.enter(seg, phase, obs, cmd);
         self.hysteresis.reset(ContactMode::Contact);
@@ -250,20 +251,30 @@ impl ProgramReplay {
         let (b, db) = min_jerk(obs.t - self.t0, self.cfg.blend_time);
         let free = free_projector(p);
         let constrained = Matrix3::identity() - free;
-        let demanded = scalar_at(&c.force_profile.t, &c.force_profile.force, tau, &mut self.hints[1]);
-        let wanted = demanded.max(self.f_on);
         let dt = self.last_t.map_or(0.0, |l| (obs.t - l).max(0.0));
         let limit = 0.5 * p.peak_force + 2.0;
-        integral = (integral + self.cfg.force_integral_gain * dt * (wanted - self.push(obs))).clamp(-limit, limit);
-        // Never command less than the contact threshold while in contact (the
-        // executor must not lose the contact by itself), without winding up.
-        integral = integral.max(self.f_on - wanted);
+        let prof = &c.force_profile;
+        let mut force = Vector3::zeros();
+        for (i, d) in c.constrained_directions.iter().enumerate().take(3) {
+            let d = Vector3::from(*d);
+            let row = prof.directions.get(i).map_or(&prof.force, |r| r);
+            // The demonstrated push along −d, never below the contact
+            // threshold while in contact (the executor must not lose a
+            // surface by itself), plus the integral of its error.
+            let wanted = scalar_at(&prof.t, row, tau, &mut self.hints[1]).max(self.f_on);
+            let pushed = -obs.state.force.dot(&d);
+            let gain = self.cfg.force_integral_gain * dt;
+            integral[i] = (integral[i] + gain * (wanted - pushed))
+                .clamp(-limit, limit)
+                .max(self.f_on - wanted);
+            force -= d * (wanted + integral[i]);
+        }
         self.surface.update(dt, &obs.tip);
         let along = free * (v - offset * db);
         cmd.setpoint = Setpoint {
             position: free * (x + offset * (1.0 - b)) + constrained * anchor,
             velocity: along + self.surface.follow(&along),
-            force: -p.normal * (wanted + integral).max(self.f_on),
+            force,
         };
         self.phase = Some(Phase::Contact {
             offset,
