@@ -89,7 +89,7 @@ def _exit(x: Any, field: str) -> Exit:
     if not isinstance(x, dict):
         raise _fail(field, f"expected an object, got {type(x).__name__}")
     kind = x.get("type")
-    if kind not in EXIT_KEYS:
+    if isinstance(kind, (list, dict)) or kind not in EXIT_KEYS:  # unhashable JSON values first
         raise _fail(f"{field}.type", f"expected one of {', '.join(EXIT_KEYS)}, got {kind!r}")
     _obj(x, field, EXIT_KEYS[kind])
     if kind == "force_above":
