@@ -116,6 +116,26 @@ fn a_million_samples_do_not_drift() {
 }
 
 #[test]
+fn long_windows_match_too() {
+    // W > 2048 takes the chunked path (buffers that do not grow with W).
+    for (n, window) in [(5001, 2101), (2500, 2500), (4100, 2048)] {
+        let (phi, f) = contact(n, [0.5, 0.3, 0.2], 1e-4, 1e-3, 17);
+        let (theta, diag) = run(&phi, &f, n, 4, None, window, &[0.0]);
+        for i in (0..n).step_by(n / 5).chain([n - 1, n / 4, n / 4 + 1, 3 * n / 4 - 1]) {
+            let lo = i.saturating_sub(window / 2);
+            let hi = (i + window - window / 2).min(n);
+            let want = centred_batch(&phi, &f, 4, 3, lo, hi);
+            let got = slopes(&theta, i);
+            assert!(
+                (&got - &want).norm() < 1e-8 * want.norm(),
+                "n={n} W={window} window {i}"
+            );
+            assert_eq!(diag.rank[i], 4);
+        }
+    }
+}
+
+#[test]
 fn cond_and_rank_do_not_depend_on_offsets() {
     let (n, window) = (400, 30);
     let (phi, f) = contact(n, [0.0; 3], 1e-2, 1e-3, 13);

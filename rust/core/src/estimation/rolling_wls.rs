@@ -4,7 +4,8 @@
 //!
 //! Method. The normal equations `S = Σ w φ'φ'ᵀ`, `T = Σ w φ' y'ᵀ` slide by one
 //! rank-2 update per window (add the entering sample, subtract the leaving one)
-//! and are recomputed from scratch every `4W` windows, so rounding cannot drift.
+//! and are recomputed from scratch every `W`…`4W` windows, so rounding cannot
+//! drift (amortised `O(k²)` per window).
 //! When `φ` has an intercept (a column equal to one non-zero `κ` everywhere) the
 //! other columns and `y` are taken about a local reference `r` (the centre row
 //! of the first window at each recompute): a tool moving micrometres around a
@@ -210,7 +211,18 @@ pub fn rolling_wls_kernel(
             format!("must be in (0, 1), got {}", cfg.rank_rtol),
         ));
     }
-    check_finite("phi", phi, k)?;
+    // One pass over φ: finiteness, and the columns that vary (for the intercept).
+    const EXP: u64 = 0x7ff << 52; // all exponent bits: ±∞ or NaN
+    let (mut bad, mut varies) = (false, [false; MAX_K]);
+    for row in phi.chunks_exact(k) {
+        for ((v, &x), &x0) in varies.iter_mut().zip(row).zip(phi) {
+            bad |= x.to_bits() & EXP == EXP;
+            *v |= x != x0;
+        }
+    }
+    if bad {
+        check_finite("phi", phi, k)?;
+    }
     check_finite("y", y, m)?;
     if let Some(w) = weights {
         check_finite("weights", w, 1)?;
@@ -220,14 +232,6 @@ pub fn rolling_wls_kernel(
     }
     // The intercept: the first column equal to one non-zero value everywhere.
     // Internally it is column 0 (columns 0 and c0 swap) and is eliminated first.
-    let mut varies = [false; MAX_K];
-    for row in phi.chunks_exact(k) {
-        varies
-            .iter_mut()
-            .zip(row)
-            .zip(phi)
-            .for_each(|((v, &x), &x0)| *v |= x != x0);
-    }
     let icpt = (0..k).find(|&c| phi[c] != 0.0 && !varies[c]);
     let c0 = icpt.unwrap_or(0);
     let mut ridge = [0.0; MAX_K];

@@ -3,10 +3,12 @@
 //! FMA), `F64x4<false>` (any CPU) and `f64` (the last `N mod 4` windows).
 //!
 //! Lane `l` owns the windows `l·seg .. (l+1)·seg`; the lanes slide in lock step.
-//! Every block of `BLOCK·W` steps copies the samples it touches into a
-//! lane-interleaved buffer (one vector load per column afterwards), picks a new
-//! reference row, recomputes the sums from scratch and then slides them. Samples
-//! outside the data get weight 0 and value 0, so edges take the interior's path.
+//! A block of `B` steps (`B = min(4W, 4096 − W)` for `W ≤ 2048`, else `4W`) picks
+//! a new reference row, recomputes the sums from scratch, then slides them. The
+//! samples are copied into lane-interleaved buffers first (one vector load per
+//! column afterwards): the whole block at once for `W ≤ 2048`, else 128 entering
+//! and 128 leaving samples at a time, so memory never grows with `W`. Samples
+//! outside the data get weight 0, so edges take the interior's code path.
 
 use crate::linalg::lanes::{dispatch, F64x4, Lane, Simd};
 #[cfg(target_arch = "x86_64")]
@@ -54,7 +56,7 @@ const MAX_KK: usize = MAX_K * (MAX_K + 1) / 2;
 const MAX_KM: usize = MAX_K * MAX_M;
 const MAX_KPM: usize = MAX_K + MAX_M;
 const MAX_LANES: usize = 4;
-/// The sums are recomputed from scratch every `BLOCK·W` windows.
+/// The sums are recomputed from scratch every `BLOCK·W` windows (at most).
 const BLOCK: usize = 4;
 /// Samples copied into the lane-interleaved buffers at a time (large `W`).
 const CHUNK: usize = 128;
@@ -159,56 +161,52 @@ fn run<L: Lane, const K: usize, const M: usize>(p: &Problem, first: usize, seg: 
     let mut xa = vec![0.0; slot(if whole { block + w } else { CHUNK })];
     let mut xb = vec![0.0; if whole { 0 } else { slot(CHUNK) }];
     let lo = |t: usize| (first + t) as isize - p.half as isize; // lane 0's window start at step t
-    for t in 0..count {
-        let r = t % block;
-        if r == 0 {
-            // Reference and sums from scratch over the window of step t.
-            let steps = block.min(count - t);
-            if whole {
-                interleave(p, k, m, lanes, lo(t), seg, steps + w - 1, &mut xa);
-                set_reference(p, k, m, &xa[slot(p.half)..], st);
-            } else {
-                interleave(p, k, m, lanes, (first + t) as isize, seg, 1, &mut xa);
-                set_reference(p, k, m, &xa, st);
-            }
-            st.s[..k * (k + 1) / 2].fill(z0);
-            st.t[..k * m].fill(z0);
-            st.npos = z0;
-            let c = if whole { w } else { CHUNK };
-            for q0 in (0..w).step_by(c) {
-                let c = c.min(w - q0);
-                if !whole {
-                    interleave(p, k, m, lanes, lo(t) + q0 as isize, seg, c, &mut xa);
-                }
-                for q in (0..c).step_by(2) {
-                    let wa = load(k, m, &xa[slot(q)..], st, 0);
-                    let wb = if q + 1 < c {
-                        load(k, m, &xa[slot(q + 1)..], st, 1)
-                    } else {
-                        z0
-                    };
-                    rank2(k, m, st, wa, wb);
-                }
-            }
+    for t0 in (0..count).step_by(block) {
+        // Reference and sums from scratch over the window of step t0.
+        let steps = block.min(count - t0);
+        if whole {
+            interleave(p, k, m, lanes, lo(t0), seg, steps + w - 1, &mut xa);
+            set_reference(p, k, m, &xa[slot(p.half)..], st);
         } else {
-            // Slide: add the entering sample, remove the leaving one.
-            let (enter, leave) = if whole {
-                (&xa[slot(r + w - 1)..], &xa[slot(r - 1)..])
-            } else {
-                let c = (r - 1) % CHUNK;
-                if c == 0 {
-                    let n = CHUNK.min(block - r).min(count - t);
-                    interleave(p, k, m, lanes, lo(t) + w as isize - 1, seg, n, &mut xa);
-                    interleave(p, k, m, lanes, lo(t) - 1, seg, n, &mut xb);
-                }
-                (&xa[slot(c)..], &xb[slot(c)..])
-            };
-            let wa = load(k, m, enter, st, 0);
-            let wb = load(k, m, leave, st, 1);
-            rank2(k, m, st, wa, -wb);
+            interleave(p, k, m, lanes, (first + t0) as isize, seg, 1, &mut xa);
+            set_reference(p, k, m, &xa, st);
         }
-        let i: [usize; MAX_LANES] = std::array::from_fn(|l| first + (l % lanes) * seg + t);
-        solve(p, k, m, &i, st, out);
+        st.s[..k * (k + 1) / 2].fill(z0);
+        st.t[..k * m].fill(z0);
+        st.npos = z0;
+        let c = if whole { w } else { CHUNK };
+        for q0 in (0..w).step_by(c) {
+            let c = c.min(w - q0);
+            if !whole {
+                interleave(p, k, m, lanes, lo(t0) + q0 as isize, seg, c, &mut xa);
+            }
+            for q in (0..c).step_by(2) {
+                let wa = load(k, m, &xa[slot(q)..], st, 0);
+                let wb = if q + 1 < c {
+                    load(k, m, &xa[slot(q + 1)..], st, 1)
+                } else {
+                    z0
+                };
+                rank2(k, m, st, wa, wb);
+            }
+        }
+        for r in 0..steps {
+            if r > 0 {
+                // Slide: add the entering sample, remove the leaving one.
+                let c = (r - 1) % CHUNK;
+                if !whole && c == 0 {
+                    let n = CHUNK.min(steps - r);
+                    interleave(p, k, m, lanes, lo(t0 + r) + w as isize - 1, seg, n, &mut xa);
+                    interleave(p, k, m, lanes, lo(t0 + r) - 1, seg, n, &mut xb);
+                }
+                let (enter, leave) = if whole { (r + w - 1, r - 1) } else { (c, c) };
+                let wa = load(k, m, &xa[slot(enter)..], st, 0);
+                let wb = load(k, m, &(if whole { &xa } else { &xb })[slot(leave)..], st, 1);
+                rank2(k, m, st, wa, -wb);
+            }
+            let i: [usize; MAX_LANES] = std::array::from_fn(|l| first + (l % lanes) * seg + t0 + r);
+            solve(p, k, m, &i, st, out);
+        }
     }
 }
 
