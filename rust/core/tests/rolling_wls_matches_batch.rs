@@ -4,6 +4,7 @@
 
 use nalgebra::DMatrix;
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 use segreplay::estimation::rolling_wls::{
     rolling_wls, rolling_wls_kernel, rolling_wls_with, Kernel, WlsConfig, WlsDiagnostics,
 };
@@ -75,6 +76,42 @@ fn batch(d: &Data, w: Option<&[f64]>, window: usize, ridge: &[f64], i: usize) ->
     let svd = x.svd(true, true);
     let eps = svd.singular_values.max() * 1e-13;
     svd.solve(&b, eps).unwrap()
+}
+
+/// 2-norm condition number of the window's weighted (and ridge-augmented)
+/// regressor with unit-norm columns: the conditioning that bounds any
+/// normal-equations solve (independent of the kernel's own diagnostics).
+fn scaled_condition(d: &Data, w: Option<&[f64]>, window: usize, ridge: &[f64], i: usize) -> f64 {
+    let lo = i.saturating_sub(window / 2);
+    let hi = (i + window - window / 2).min(d.n);
+    let mut x = DMatrix::zeros(hi - lo + d.k, d.k);
+    for (r, j) in (lo..hi).enumerate() {
+        let sw = w.map_or(1.0, |w| w[j]).sqrt();
+        for c in 0..d.k {
+            x[(r, c)] = sw * d.phi[j * d.k + c];
+        }
+    }
+    for c in 0..d.k {
+        x[(hi - lo + c, c)] = ridge[if ridge.len() == 1 { 0 } else { c }].sqrt();
+        let norm = x.column(c).norm();
+        x.column_mut(c).scale_mut(1.0 / norm);
+    }
+    let s = x.singular_values();
+    s.max() / s.min()
+}
+
+/// Error allowed against the batch (SVD) solve: 1e-8 on well-conditioned
+/// windows, the design target. The rolling kernel solves the normal equations,
+/// whose forward error is `c·κ²·u` (Higham 2002 §20.4; Golub & Van Loan
+/// §5.3.7), with κ the [`scaled_condition`] and `c` growing with the rounding
+/// of the sums slid since their last recompute (≤ 4W steps): 20 000 cases
+/// drawn as the proptest draws them (ridge 0) gave `c` ≤ 12 for κ > 100, so
+/// 64 leaves margin. The bound
+/// exceeds 1e-8 only for κ > 840 (e.g. `W = k` windows interpolating nearly
+/// collinear samples); no normal-equations method, the NumPy prefix-sum
+/// reference included, is within 1e-8 of LAPACK there.
+fn tolerance(kappa: f64) -> f64 {
+    1e-8f64.max(64.0 * kappa * kappa * f64::EPSILON)
 }
 
 fn run(d: &Data, w: Option<&[f64]>, window: usize, ridge: &[f64]) -> (Vec<f64>, WlsDiagnostics) {
@@ -225,8 +262,32 @@ fn two_constant_columns_are_rank_deficient() {
     }
 }
 
+#[test]
+fn regression_ill_conditioned_exact_windows() {
+    // proptest seed 415: W = k = 3, so every window interpolates 3 samples;
+    // window 18's are nearly collinear (κ ≈ 7.9e3), and its error (1.0e-8, the
+    // same in debug and release, and the same before 59e39ba) is that of any
+    // normal-equations solve there: 0.7·κ²·u. Recomputed from scratch it is
+    // 1.5e-9; the slides since the block's recompute account for the rest.
+    let d = data(415, 31, 3, 2, 1.0, 0.0);
+    let (theta, diag) = run(&d, Some(&d.w), 3, &[0.0]);
+    let kappa = scaled_condition(&d, Some(&d.w), 3, &[0.0], 18);
+    assert!((7e3..9e3).contains(&kappa), "κ = {kappa:e}");
+    for i in 1..30 {
+        let kappa = scaled_condition(&d, Some(&d.w), 3, &[0.0], i);
+        let e = rel_err(&d, &theta, &batch(&d, Some(&d.w), 3, &[0.0], i), i);
+        assert!(e < tolerance(kappa), "window {i}: {e:e} (κ = {kappa:e})");
+        assert_eq!(diag.rank[i], 3);
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    // Cases are drawn from a fresh random seed every run (proptest's default);
+    // failures found are replayed first from the `.proptest-regressions` file.
+    #![proptest_config(ProptestConfig {
+        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("proptest-regressions"))),
+        ..ProptestConfig::with_cases(48)
+    })]
     #[test]
     fn proptest_equals_batch(seed in 0u64..1000, k in 1usize..6, m in 1usize..4, extra in 0usize..40,
                              wfrac in 0.0f64..1.0, ridge in prop_oneof![Just(0.0), 0.01f64..2.0]) {
@@ -240,7 +301,8 @@ proptest! {
                 continue;
             }
             let e = rel_err(&d, &theta, &batch(&d, Some(&d.w), window, &[ridge], i), i);
-            prop_assert!(e < 1e-8, "n={} W={} window {}: {:e}", n, window, i, e);
+            let kappa = scaled_condition(&d, Some(&d.w), window, &[ridge], i);
+            prop_assert!(e < tolerance(kappa), "n={} W={} window {}: {:e} (κ = {:e})", n, window, i, e, kappa);
         }
     }
 }
