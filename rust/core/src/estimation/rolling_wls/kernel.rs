@@ -119,6 +119,8 @@ struct Sums<L> {
     r: [L; MAX_K],           // reference row (0 in the intercept column)
     yr: [L; MAX_M],          // reference output
     g: [L; MAX_K],           // θ_0 = gᵀθ' + y_r/κ: the intercept in local coordinates
+    pr: [L; MAX_KK],         // the ridge in local coordinates, packed like `s`
+    qr: [L; MAX_KM],         // its right-hand side, (k, m): subtracted from `t`
     inv: [L; MAX_K],         // inverse pivots
     pv: [[L; MAX_K]; 2],     // the entering and the leaving sample
     yv: [[L; MAX_M]; 2],
@@ -149,6 +151,8 @@ fn run<L: Lane, const K: usize, const M: usize>(p: &Problem, first: usize, seg: 
         r: zk,
         yr: zm,
         g: zk,
+        pr: [z0; MAX_KK],
+        qr: [z0; MAX_KM],
         inv: zk,
         pv: [zk; 2],
         yv: [zm; 2],
@@ -161,6 +165,7 @@ fn run<L: Lane, const K: usize, const M: usize>(p: &Problem, first: usize, seg: 
     let mut xa = vec![0.0; slot(if whole { block + w } else { CHUNK })];
     let mut xb = vec![0.0; if whole { 0 } else { slot(CHUNK) }];
     let lo = |t: usize| (first + t) as isize - p.half as isize; // lane 0's window start at step t
+    let mut lane_out = split_lanes(out, k * m, first, seg, count, lanes);
     for t0 in (0..count).step_by(block) {
         // Reference and sums from scratch over the window of step t0.
         let steps = block.min(count - t0);
@@ -170,6 +175,9 @@ fn run<L: Lane, const K: usize, const M: usize>(p: &Problem, first: usize, seg: 
         } else {
             interleave(p, k, m, lanes, (first + t0) as isize, seg, 1, &mut xa);
             set_reference(p, k, m, &xa, st);
+        }
+        if p.any_ridge {
+            set_ridge(p, k, m, st);
         }
         st.s[..k * (k + 1) / 2].fill(z0);
         st.t[..k * m].fill(z0);
@@ -204,10 +212,41 @@ fn run<L: Lane, const K: usize, const M: usize>(p: &Problem, first: usize, seg: 
                 let wb = load(k, m, &(if whole { &xa } else { &xb })[slot(leave)..], st, 1);
                 rank2(k, m, st, wa, -wb);
             }
-            let i: [usize; MAX_LANES] = std::array::from_fn(|l| first + (l % lanes) * seg + t0 + r);
-            solve(p, k, m, &i, st, out);
+            solve(p, k, m, t0 + r, st, &mut lane_out);
         }
     }
+}
+
+/// The outputs of each lane: lane `l` writes the windows `first + l·seg + t`,
+/// `t < count` (disjoint: `count ≤ seg` when there are several lanes).
+fn split_lanes<'a>(
+    out: &'a mut Out,
+    km: usize,
+    first: usize,
+    seg: usize,
+    count: usize,
+    lanes: usize,
+) -> [Out<'a>; MAX_LANES] {
+    let mut lane_out: [Out; MAX_LANES] = std::array::from_fn(|_| Out {
+        theta: &mut [],
+        rank: &mut [],
+        cond: &mut [],
+    });
+    let (mut theta, mut rank, mut cond) = (
+        &mut out.theta[first * km..],
+        &mut out.rank[first..],
+        &mut out.cond[first..],
+    );
+    for (l, o) in lane_out.iter_mut().enumerate().take(lanes) {
+        let step = if l + 1 < lanes { seg } else { count };
+        let (a, rest) = std::mem::take(&mut theta).split_at_mut(step * km);
+        (o.theta, theta) = (&mut a[..count * km], rest);
+        let (a, rest) = std::mem::take(&mut rank).split_at_mut(step);
+        (o.rank, rank) = (&mut a[..count], rest);
+        let (a, rest) = std::mem::take(&mut cond).split_at_mut(step);
+        (o.cond, cond) = (&mut a[..count], rest);
+    }
+    lane_out
 }
 
 /// Copies `slots` samples from `lo + l·seg` on (lane `l`) into `x`, the
@@ -256,6 +295,40 @@ fn set_reference<L: Lane>(p: &Problem, k: usize, m: usize, xs: &[f64], st: &mut 
     }
 }
 
+/// The ridge in the local coordinates of the block's reference (constant
+/// until the next reference): `P = diag(ρ_c) (c ≠ 0) + ρ₀ggᵀ`, since the
+/// intercept's `ρ₀θ₀² = ρ₀(gᵀθ' + y_r/κ)²`, and its right-hand side
+/// `Q = (ρ₀/κ) g y_rᵀ` (without an intercept `P = diag(ρ_c)`, `Q = 0`).
+#[inline(always)]
+fn set_ridge<L: Lane>(p: &Problem, k: usize, m: usize, st: &mut Sums<L>) {
+    let (z0, rho0) = (L::splat(0.0), L::splat(p.ridge[0]));
+    let mut packed = 0;
+    for j in 0..k {
+        for i in j..k {
+            let mut a = if p.kappa.is_some() {
+                rho0 * st.g[j] * st.g[i]
+            } else {
+                z0
+            };
+            if i == j && (p.kappa.is_none() || j != 0) {
+                a += L::splat(p.ridge[j]);
+            }
+            st.pr[packed] = a;
+            packed += 1;
+        }
+    }
+    let rho = L::splat(p.ridge[0] / p.kappa.unwrap_or(1.0));
+    for j in 0..k {
+        for o in 0..m {
+            st.qr[j * m + o] = if p.kappa.is_some() {
+                rho * st.g[j] * st.yr[o]
+            } else {
+                z0
+            };
+        }
+    }
+}
+
 /// Loads the sample at `xs`, about the reference, into `pv[slot]`, `yv[slot]`
 /// and returns its weight.
 #[inline(always)]
@@ -295,20 +368,15 @@ fn rank2<L: Lane>(k: usize, m: usize, st: &mut Sums<L>, wa: L, wb: L) {
     });
 }
 
-/// Entry `(j, i)`, `i ≥ j`, of the normal matrix in local coordinates; with the
-/// ridge when `ridged` (the intercept's ρ₀θ₀² = ρ₀(gᵀθ' + y_r/κ)² adds ρ₀ggᵀ).
+/// Packed entry of the normal matrix in local coordinates, with the ridge
+/// (see [`set_ridge`]) when `ridged`.
 #[inline(always)]
-fn entry<L: Lane>(p: &Problem, st: &Sums<L>, packed: usize, j: usize, i: usize, ridged: bool) -> L {
-    let mut a = st.s[packed];
+fn entry<L: Lane>(st: &Sums<L>, packed: usize, ridged: bool) -> L {
     if ridged {
-        if p.kappa.is_some() {
-            a += L::splat(p.ridge[0]) * st.g[j] * st.g[i];
-        }
-        if i == j && (p.kappa.is_none() || j != 0) {
-            a += L::splat(p.ridge[j]);
-        }
+        st.s[packed] + st.pr[packed]
+    } else {
+        st.s[packed]
     }
-    a
 }
 
 /// Crout LDLᵀ `A = Rᵀ D R` (R unit upper; Golub & Van Loan §4.1) of the normal
@@ -339,19 +407,18 @@ fn factor<L: Lane, const RIDGED: bool, const RHS: bool>(
     let (z0, one, tolv) = (L::splat(0.0), L::splat(1.0), L::splat(tol));
     let (mut rank, mut lo, mut hi) = (z0, L::splat(f64::INFINITY), z0);
     let (n, ncol) = (k + m, if RHS { k + m } else { k });
-    let rho = L::splat(p.ridge[0] / p.kappa.unwrap_or(1.0));
     let mut coef = [z0; MAX_K];
     rows!(k, |j| {
         let off = j * k - j * j.saturating_sub(1) / 2; // packed offset of row j
         for (q, cq) in coef.iter_mut().enumerate().take(j) {
             *cq = st.e[q * n + j] * st.inv[q];
         }
-        let ajj = entry(p, st, off, j, j, RIDGED);
+        let ajj = entry(st, off, RIDGED);
         for i in j..ncol {
             let mut acc = if i < k {
-                entry(p, st, off + i - j, j, i, RIDGED)
+                entry(st, off + i - j, RIDGED)
             } else if RIDGED && p.kappa.is_some() {
-                st.t[j * m + i - k] - rho * st.g[j] * st.yr[i - k] // −ρ₀ (y_r/κ) g
+                st.t[j * m + i - k] - st.qr[j * m + i - k]
             } else {
                 st.t[j * m + i - k]
             };
@@ -394,10 +461,10 @@ fn factor<L: Lane, const RIDGED: bool, const RHS: bool>(
     (rank, lo, hi)
 }
 
-/// Solves the windows `i` and writes θ, rank and cond.
+/// Solves the windows of step `t` and writes their θ, rank and cond.
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline(never))]
-fn solve<L: Lane>(p: &Problem, k: usize, m: usize, i: &[usize; MAX_LANES], st: &mut Sums<L>, out: &mut Out) {
+fn solve<L: Lane>(p: &Problem, k: usize, m: usize, t: usize, st: &mut Sums<L>, out: &mut [Out; MAX_LANES]) {
     let (kf, centred) = (L::splat(k as f64), p.kappa.is_some());
     let (rank, lo, hi) = if p.any_ridge {
         factor::<L, false, false>(p, k, m, st, p.rtol, centred)
@@ -427,21 +494,26 @@ fn solve<L: Lane>(p: &Problem, k: usize, m: usize, i: &[usize; MAX_LANES], st: &
         let (bad, nan) = (solved.lt(kf), L::splat(f64::NAN));
         st.z[..k * m].iter_mut().for_each(|z| *z = L::select(bad, nan, *z));
     }
+    if p.c0 != 0 {
+        let (a, b) = st.z.split_at_mut(p.c0 * m); // rows 0 and c0 to user order
+        a[..m].swap_with_slice(&mut b[..m]);
+    }
+    let km = k * m;
+    let mut rows: [&mut [f64]; MAX_LANES] = std::array::from_fn(|_| &mut [][..]);
+    for (row, o) in rows.iter_mut().zip(out.iter_mut()).take(L::LANES) {
+        *row = &mut o.theta[t * km..][..km];
+    }
     let mut buf = [0.0; MAX_LANES];
-    for c in 0..k {
-        let row = swap(c, p.c0) * m;
-        for j in 0..m {
-            st.z[c * m + j].store(&mut buf);
-            for (&il, &x) in i.iter().zip(&buf).take(L::LANES) {
-                out.theta[il * k * m + row + j] = x;
-            }
+    for (c, z) in st.z[..km].iter().enumerate() {
+        z.store(&mut buf);
+        for (row, &x) in rows.iter_mut().zip(&buf).take(L::LANES) {
+            row[c] = x;
         }
     }
     let (mut rb, mut cb) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
     rank.store(&mut rb);
     cond.store(&mut cb);
-    for (l, &il) in i.iter().enumerate().take(L::LANES) {
-        out.rank[il] = rb[l] as usize;
-        out.cond[il] = cb[l];
+    for ((o, &r), &c) in out.iter_mut().zip(&rb).zip(&cb).take(L::LANES) {
+        (o.rank[t], o.cond[t]) = (r as usize, c);
     }
 }
