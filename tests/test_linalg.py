@@ -111,12 +111,27 @@ def test_any_strides_and_dtypes(rng: np.random.Generator) -> None:
     np.testing.assert_allclose(s_list, [3, 2, 1])
 
 
+# Subnormal entries are excluded: when max|A| is itself subnormal, the check's
+# own float arithmetic (forming U Σ Vᵀ) rounds to multiples of 5e-324, an
+# error as large as |A|, whatever the SVD. Tiny but normal entries next to
+# large ones (the hard case for the angles) stay in.
 @settings(max_examples=300, deadline=None)
 @given(
-    arrays(np.float64, (5, 3, 3), elements=st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)),
+    arrays(
+        np.float64,
+        (5, 3, 3),
+        elements=st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False, allow_subnormal=False),
+    ),
 )
 def test_property_invariants(a: np.ndarray) -> None:
     assert_valid_svd(a)
+
+
+def test_tiny_block_next_to_a_large_entry() -> None:
+    # Found by the property test above: 3.5e-76 entries are normal, but the
+    # rotation angles form their fourth powers.
+    t = 3.4919246e-76
+    assert_valid_svd(np.array([[[1024.0, t, t], [t, t, t], [t, t, t]]]))
 
 
 def test_errors_name_the_input() -> None:

@@ -88,3 +88,16 @@ fn subnormal_squares_keep_u_orthogonal() {
         }
     }
 }
+
+/// hypothesis (tests/test_linalg.py) found this after the fast path for
+/// well-scaled lanes was added: entries of 3.5e-76 next to 1024 are not
+/// subnormal themselves, but the rotation angles form their fourth powers.
+#[test]
+fn tiny_block_next_to_a_large_entry_keeps_u_orthogonal() {
+    let t = 3.4919246e-76;
+    let a = [[1024.0, t, t], [t, t, t], [t, t, t]];
+    let d = svd3(&a);
+    let u = nalgebra::Matrix3::from_fn(|r, c| d.u[r][c]);
+    let err = (u.transpose() * u - nalgebra::Matrix3::identity()).abs().max();
+    assert!(err <= 1e-12, "U orthogonality error {err}");
+}

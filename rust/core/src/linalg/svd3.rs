@@ -229,6 +229,34 @@ fn kernel<L: Lane>(a: &[L; 9], cfg: &Svd3Config) -> (Mat<L>, [L; 3], Mat<L>) {
         }
     }
 
+    // Entries this small lose bits in the rotation angles, which form fourth
+    // powers (`d² + 4γ²`, `h (|d| + h)` with `d, γ ~ |x|²`): only then do
+    // the rotations rescale each pair (the angles are
+    // scale-invariant); every other group of lanes takes the fast path.
+    let mut small = one;
+    for row in &b {
+        for x in row {
+            let ax = x.abs();
+            small = small.min(L::select(ax.le(zero), one, ax));
+        }
+    }
+    if L::all(L::splat(SUBNORMAL_SAFE).le(small)) {
+        finish::<L, false>(b, scale, cfg)
+    } else {
+        finish::<L, true>(b, scale, cfg)
+    }
+}
+
+/// Smallest non-zero magnitude (after the global scaling to `[1, 2)`) whose
+/// fourth powers stay well inside the normal range (`1e-280 ≫ 2.2e-308`).
+const SUBNORMAL_SAFE: f64 = 1e-70;
+
+/// Steps 2–4 of [`kernel`] on the scaled matrix `b`; `SCALED` rescales each
+/// rotation's pair by a power of two (for entries below [`SUBNORMAL_SAFE`]).
+#[inline(always)]
+fn finish<L: Lane, const SCALED: bool>(mut b: Mat<L>, scale: L, cfg: &Svd3Config) -> (Mat<L>, [L; 3], Mat<L>) {
+    let zero = L::splat(0.0);
+    let one = L::splat(1.0);
     // 2. One-sided Jacobi: rotate B's columns until they are orthogonal.
     let mut v: Mat<L> = [[one, zero, zero], [zero, one, zero], [zero, zero, one]];
     // Stop once every column pair is orthogonal to `eps` relative to the
@@ -236,9 +264,9 @@ fn kernel<L: Lane>(a: &[L; 9], cfg: &Svd3Config) -> (Mat<L>, [L; 3], Mat<L>) {
     // the extra sweep that a test at rotation time would need).
     let tol = L::splat(cfg.eps * cfg.eps);
     for _ in 0..cfg.max_sweeps {
-        jacobi_rotate(&mut b, &mut v, 0, 1);
-        jacobi_rotate(&mut b, &mut v, 0, 2);
-        jacobi_rotate(&mut b, &mut v, 1, 2);
+        jacobi_rotate::<L, SCALED>(&mut b, &mut v, 0, 1);
+        jacobi_rotate::<L, SCALED>(&mut b, &mut v, 0, 2);
+        jacobi_rotate::<L, SCALED>(&mut b, &mut v, 1, 2);
         if orthogonal(&b, tol) {
             break;
         }
@@ -257,9 +285,9 @@ fn kernel<L: Lane>(a: &[L; 9], cfg: &Svd3Config) -> (Mat<L>, [L; 3], Mat<L>) {
     // 4. B = U R by Givens QR: U orthogonal even when columns vanish.
     let mut r = b;
     let mut u: Mat<L> = [[one, zero, zero], [zero, one, zero], [zero, zero, one]];
-    givens_qr_step(&mut r, &mut u, 0, 1, 0);
-    givens_qr_step(&mut r, &mut u, 0, 2, 0);
-    givens_qr_step(&mut r, &mut u, 1, 2, 1);
+    givens_qr_step::<L, SCALED>(&mut r, &mut u, 0, 1, 0);
+    givens_qr_step::<L, SCALED>(&mut r, &mut u, 0, 2, 0);
+    givens_qr_step::<L, SCALED>(&mut r, &mut u, 1, 2, 1);
 
     // R₂₂ carries the sign of det; R₀₀ and R₁₁ are ≥ 0 unless a rotation was
     // skipped on an underflowing column. Make every σ ≥ 0, flipping U's column.
@@ -313,17 +341,22 @@ fn orthogonal<L: Lane>(b: &Mat<L>, tol: L) -> bool {
 /// Working on `B` rather than `BᵀB` keeps small singular values accurate
 /// relative to themselves (Demmel & Veselić 1992).
 #[inline(always)]
-fn jacobi_rotate<L: Lane>(b: &mut Mat<L>, v: &mut Mat<L>, p: usize, q: usize) {
+fn jacobi_rotate<L: Lane, const SCALED: bool>(b: &mut Mat<L>, v: &mut Mat<L>, p: usize, q: usize) {
     let zero = L::splat(0.0);
     let one = L::splat(1.0);
-    // The angle is scale-invariant: compute it on the pair scaled by a power
-    // of two, so that tiny columns (1e-160 after the global scaling) do not
-    // square into subnormals and lose precision (found by hypothesis).
-    let mut amax = b[0][p].abs().max(b[0][q].abs());
-    for row in &b[1..] {
-        amax = amax.max(row[p].abs()).max(row[q].abs());
-    }
-    let sc = amax.pow2_normalizer();
+    // The angle is scale-invariant: with SCALED, compute it on the pair
+    // scaled by a power of two, so that tiny columns (1e-160 after the global
+    // scaling) do not square into subnormals and lose precision (found by
+    // hypothesis).
+    let sc = if SCALED {
+        let mut amax = b[0][p].abs().max(b[0][q].abs());
+        for row in &b[1..] {
+            amax = amax.max(row[p].abs()).max(row[q].abs());
+        }
+        amax.pow2_normalizer()
+    } else {
+        one
+    };
     let (xp0, xq0) = (b[0][p] * sc, b[0][q] * sc);
     let mut alpha = xp0 * xp0;
     let mut beta = xq0 * xq0;
@@ -355,11 +388,15 @@ fn jacobi_rotate<L: Lane>(b: &mut Mat<L>, v: &mut Mat<L>, p: usize, q: usize) {
 /// A Givens rotation of rows (i, j) of `r` that zeroes `r[j][col]`; the
 /// transposed rotation is accumulated into the columns of `u` (`B = U R`).
 #[inline(always)]
-fn givens_qr_step<L: Lane>(r: &mut Mat<L>, u: &mut Mat<L>, i: usize, j: usize, col: usize) {
+fn givens_qr_step<L: Lane, const SCALED: bool>(r: &mut Mat<L>, u: &mut Mat<L>, i: usize, j: usize, col: usize) {
     let zero = L::splat(0.0);
     let one = L::splat(1.0);
-    // Scaled by a power of two so that tiny entries do not square into subnormals.
-    let sc = r[i][col].abs().max(r[j][col].abs()).pow2_normalizer();
+    // With SCALED, by a power of two so that tiny entries do not square into subnormals.
+    let sc = if SCALED {
+        r[i][col].abs().max(r[j][col].abs()).pow2_normalizer()
+    } else {
+        one
+    };
     let (a, b) = (r[i][col] * sc, r[j][col] * sc);
     let h = a.mul_add(a, b * b).sqrt();
     let tiny = h.le(zero);
