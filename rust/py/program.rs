@@ -68,6 +68,7 @@ fn segment<'py>(
         onset_sigmas,
         force_bias,
         path_rate,
+        ..SegmentConfig::default()
     };
     let (t_s, p_s, f_s): (&[f64], &[f64], &[f64]) = (&t.data, &p.data, &f.data);
     let (prog, analysis) = py.detach(|| analyze(t_s, p_s, f_s, &cfg)).py(py)?;

@@ -20,6 +20,12 @@ pub struct SegmentConfig {
     /// A direction is constrained when its singular value is at least this
     /// fraction of the window's largest. Default 0.2.
     pub constrained_ratio: f64,
+    /// A stiff direction counts as a surface only when the contact's mean
+    /// force pushes along it by at least this share of its magnitude
+    /// (friction, bounded by `μ F_n` and reversing with the strokes, stays
+    /// well below: `μ/√(1+μ²)` ≈ 0.29 at μ = 0.3 while sliding one way, far
+    /// less on average). Default 0.4.
+    pub push_share: f64,
     /// Shortest stretch of one set of constrained directions inside a
     /// contact, s; shorter stretches (stroke reversals) join a neighbour.
     /// Default 0.3 s.
@@ -42,6 +48,7 @@ impl Default for SegmentConfig {
             f_off: None,
             dwell: 0.03,
             constrained_ratio: 0.2,
+            push_share: 0.4,
             min_segment: 0.3,
             onset_sigmas: 4.0,
             force_bias: None,
@@ -71,6 +78,13 @@ impl SegmentConfig {
         nonneg("min_segment", self.min_segment)?;
         nonneg("onset_sigmas", self.onset_sigmas)?;
         positive("path_rate", self.path_rate)?;
+        if !(self.push_share > 0.0 && self.push_share < 1.0) {
+            return Err(CoreError::data(
+                "push_share",
+                None,
+                format!("must be in (0, 1), got {}", self.push_share),
+            ));
+        }
         if !(self.constrained_ratio > 0.0 && self.constrained_ratio < 1.0) {
             return Err(CoreError::data(
                 "constrained_ratio",

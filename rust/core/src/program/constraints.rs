@@ -43,6 +43,30 @@ pub fn count(w: &WindowSvd, ratio: f64, s_ref: f64) -> usize {
     w.s.iter().filter(|&&x| x >= ratio * w.s[0]).count()
 }
 
+/// The number of surfaces a window sees: its [`count`] of constrained
+/// directions, accepted only when each of them carries a sustained push.
+/// A surface pushes back along its normal, and the tool pushes into it: the
+/// contact's mean force `u` (unit) has a large component along every
+/// constrained direction. Friction — sliding or the stick bristle, whose
+/// spring reads as a tangential stiffness during a press without wiping —
+/// is bounded by `μ F_n` and changes sign with the motion, so its share of
+/// the mean force stays small. A window whose stiff directions include one
+/// without push (`|u·v| < push_share`), or whose stiff subspace misses the
+/// mean force (`‖P_E u‖ < 1 − push_share / 2`), is not a clean view of the
+/// constraint: `None`.
+pub fn surface_count(w: &WindowSvd, ratio: f64, s_ref: f64, u: &[f64; 3], push_share: f64) -> Option<usize> {
+    let c = count(w, ratio, s_ref);
+    if c == 0 {
+        return None;
+    }
+    let along: Vec<f64> = (0..c).map(|j| (0..3).map(|a| w.vt[j][a] * u[a]).sum::<f64>()).collect();
+    let inside = along.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if along.iter().any(|x| x.abs() < push_share) || inside < 1.0 - 0.5 * push_share {
+        return None;
+    }
+    Some(c)
+}
+
 /// Runs `(first, last, value)` of a labelled sequence, with runs shorter than
 /// `min_len` (and unlabelled entries, `None`) absorbed by their neighbours.
 pub fn stable_runs(labels: &[Option<usize>], min_len: usize) -> Vec<(usize, usize, usize)> {

@@ -7,7 +7,6 @@ pub mod config;
 pub mod constraints;
 pub mod contact;
 pub mod path;
-pub mod reversal;
 pub mod segment;
 pub mod types;
 pub mod validate;

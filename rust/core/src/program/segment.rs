@@ -7,18 +7,20 @@
 //!    does not).
 //! 3. Inside each contact, only windows lying wholly inside it (no
 //!    transient straddling the onset) are classified by their number of
-//!    constrained directions; short runs (stroke reversals) are absorbed;
-//!    each remaining run is one contact segment.
+//!    constrained directions, each of which must carry a sustained push of
+//!    the mean contact force ([`surface_count`]: friction, sliding or the
+//!    stick bristle, is bounded by `μ F_n` and is no surface); windows with
+//!    a stiff direction that does not push are left out; short runs are
+//!    absorbed; each remaining run is one contact segment.
 //! 4. Per segment the directions are aggregated over its cleanest windows
 //!    ([`aggregate`]); the normal's sign comes from the mean contact force.
 
 use super::build::{contact_segment, free_segment, refine_internal, set_exits, RefineCtx};
 use super::config::{Analysis, SegmentConfig};
-use super::constraints::{aggregate, count, stable_runs, window_svds, Constraint, WindowSvd};
+use super::constraints::{aggregate, count, stable_runs, surface_count, window_svds, Constraint, WindowSvd};
 use super::contact::{
     force_stats, free_mask, hysteresis_intervals, magnitude, quantile, quiet_samples, refine_boundaries,
 };
-use super::reversal::{is_reversal, velocity};
 use super::types::{AnalysisParams, Segment, Source, TaskProgram};
 use crate::error::Result;
 use crate::estimation::impedance::{estimate_impedance, Model};
@@ -117,15 +119,9 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
     let min_run = ((cfg.min_segment / dt).round() as usize).max(1);
     let ratio = cfg.constrained_ratio;
 
-    let half_v = ((0.01 / dt).round() as usize).max(1);
-    let vel = velocity(&p3, dt, half_v);
-    // Sliding faster than this counts (2 mm/s, or 10 velocity-noise σ).
-    let sigma_p = est.noise_std.iter().fold(0.0f64, |m, &x| m.max(x));
-    let v_min = (2e-3f64).max(10.0 * sigma_p / (half_v as f64 * dt * 2f64.sqrt()));
     let mut segments: Vec<Segment> = Vec::new();
     let mut prev = 0usize;
     for &(a, b) in &contacts {
-        // Sliding reversals (friction flips) are left unlabelled.
         let u = mean_direction(&f3[a..=b], &stats.bias);
         let label = |svds: &[Option<WindowSvd>]| -> (Vec<usize>, Vec<Option<usize>>) {
             let idx = inside(svds, a, b);
@@ -133,10 +129,17 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
             let labels = idx
                 .iter()
                 .map(|&i| {
-                    if is_reversal(&vel, i, w, &u, v_min) {
-                        return None;
-                    }
-                    svds[i].map(|x: WindowSvd| count(&x, ratio, s_ref)).filter(|&c| c > 0)
+                    // The push over the whole contact (stroke friction
+                    // averages out) or over the window itself (a surface
+                    // added or left inside the contact): friction is bounded
+                    // by μ F_n in both.
+                    let lo = i.saturating_sub(half).max(a);
+                    let hi = (i.saturating_sub(half) + w).min(b + 1).max(lo + 1);
+                    let u_win = mean_direction(&f3[lo..hi], &stats.bias);
+                    svds[i].and_then(|x: WindowSvd| {
+                        surface_count(&x, ratio, s_ref, &u, cfg.push_share)
+                            .or_else(|| surface_count(&x, ratio, s_ref, &u_win, cfg.push_share))
+                    })
                 })
                 .collect();
             (idx, labels)
