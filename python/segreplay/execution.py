@@ -361,8 +361,9 @@ def evaluate(
         ``loss_threshold`` (0.5 N) for ``loss_duration`` (5 ms) or more;
         ``force_rms_error_rel``: RMS of the normal force minus the
         demonstrated profile (aligned at the detected contact onset) over the
-        contact segments (an edge: the force into each surface against its
-        own profile), divided by the mean demonstrated force
+        contact segments (an edge: the force vector along the constrained
+        directions against the demonstrated pushes), divided by the mean
+        demonstrated force
         (``None`` when contact never happened); ``path_rms_error``: RMS of
         the tip's distance from the demonstrated tangential path, along the
         surface, m; ``impact_peak``: the largest normal force within
@@ -399,17 +400,20 @@ def evaluate(
         peak = max(peak, float(np.max(window[after <= impact_window], initial=0.0)))
         tau = seg.t_start + (trace.t[a : b + 1] - trace.t[a])
         profile = seg.force_profile
-        f_demo = np.interp(tau, profile.t, profile.force)
-        err2.append((fn[a : b + 1] - f_demo) ** 2)
-        demanded.append(f_demo)
-        # An edge: the force into each further surface against its own profile.
         assert seg.constrained_directions is not None
-        for d, row in list(zip(seg.constrained_directions, profile.directions, strict=False))[1:]:
-            d_unit = _unit(d)
-            m = max(normals, key=lambda q: float(q @ d_unit)) if normals else d_unit
-            f_row = np.interp(tau, profile.t, row)
-            err2.append((-(trace.f_true[a : b + 1] @ m) - f_row) ** 2)
-            demanded.append(f_row)
+        dirs = np.asarray(seg.constrained_directions, dtype=np.float64)
+        if len(dirs) == 1:
+            f_demo = np.interp(tau, profile.t, profile.force)
+            err2.append((fn[a : b + 1] - f_demo) ** 2)
+            demanded.append(f_demo)
+        else:
+            # An edge (or corner): the constrained force as a vector in the
+            # span of the constrained directions, against the demonstrated
+            # pushes along them (rotation-invariant within that span).
+            pushes = np.stack([np.interp(tau, profile.t, row) for row in profile.directions], axis=1)
+            f_vec = -(trace.f_true[a : b + 1] @ dirs.T)
+            err2.append(np.sum((f_vec - pushes) ** 2, axis=1))
+            demanded.append(np.linalg.norm(pushes, axis=1))
         path = seg.tangential_path
         p_demo = np.column_stack([np.interp(tau, path.t, path.p[:, i]) for i in range(3)])
         d = trace.p[a : b + 1] - p_demo

@@ -69,6 +69,21 @@ def _angle_deg(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
     return float(np.degrees(np.arccos(np.clip(abs(float(a @ b)), 0.0, 1.0))))
 
 
+def _subspace_angle_deg(
+    dirs: NDArray[np.float64], normals: list[NDArray[np.float64]], n: NDArray[np.float64]
+) -> float:
+    """Largest principal angle between span(dirs) and the span of the ``len(dirs)``
+    true normals nearest to ``n`` (all of them if fewer)."""
+    c = min(len(dirs), len(normals))
+    truth = sorted(normals, key=lambda m: -abs(float(m @ n)))[:c]
+    qa, _ = np.linalg.qr(np.asarray(dirs, dtype=np.float64).T)
+    qb, _ = np.linalg.qr(np.asarray(truth, dtype=np.float64).T)
+    sv = np.linalg.svd(qa.T @ qb, compute_uv=False)
+    if len(dirs) > c:  # more directions than surfaces: the extra ones are wrong by definition
+        return 90.0
+    return float(np.degrees(np.arccos(np.clip(np.min(sv), 0.0, 1.0))))
+
+
 def segmentation_scores(program: TaskProgram, truth: Mapping[str, Any]) -> dict[str, Any]:
     """How well ``program`` recovers the truth.
 
@@ -83,6 +98,11 @@ def segmentation_scores(program: TaskProgram, truth: Mapping[str, Any]) -> dict[
         normal and the nearest true surface normal (the sign is checked too:
         a normal pointing into the surface counts as 180° off);
         ``directions_error_deg``: the same over every constrained direction;
+        ``subspace_error_deg``: the largest principal angle between the span
+        of a segment's constrained directions and the span of the true
+        normals of as many surfaces (the identifiable quantity at an edge of
+        two equally stiff surfaces, where K is isotropic in that plane and any
+        orthonormal pair in it fits);
         ``stiffness_error_rel``: the largest relative error of a segment's
         ``stiffness_estimate`` against the true stiffness (``None`` if unknown).
     """
@@ -100,7 +120,7 @@ def segmentation_scores(program: TaskProgram, truth: Mapping[str, Any]) -> dict[
             continue
         a, b, _ = spans[int(np.argmax(overlaps))]
         errors.append(float(max(abs(a - t0), abs(b - t1))))
-    normal_err, dir_err, stiff_err = 0.0, 0.0, 0.0
+    normal_err, dir_err, stiff_err, sub_err = 0.0, 0.0, 0.0, 0.0
     k_true = truth_stiffness(truth)
     for s in program.contact_segments:
         assert s.normal is not None and s.constrained_directions is not None
@@ -110,6 +130,7 @@ def segmentation_scores(program: TaskProgram, truth: Mapping[str, Any]) -> dict[
         normal_err = max(normal_err, 180.0 - _angle_deg(best, n) if wrong_side else _angle_deg(best, n))
         for d in s.constrained_directions:
             dir_err = max(dir_err, min(_angle_deg(m, _unit(d, "direction")) for m in normals))
+        sub_err = max(sub_err, _subspace_angle_deg(np.asarray(s.constrained_directions), normals, n))
         if k_true is not None and s.stiffness_estimate is not None:
             stiff_err = max(stiff_err, abs(s.stiffness_estimate - k_true) / k_true)
     return {
@@ -118,5 +139,6 @@ def segmentation_scores(program: TaskProgram, truth: Mapping[str, Any]) -> dict[
         "boundary_error_max_s": None if missed or not errors else max(errors),
         "normal_error_deg": normal_err if spans else None,
         "directions_error_deg": dir_err if spans else None,
+        "subspace_error_deg": sub_err if spans else None,
         "stiffness_error_rel": stiff_err if spans and k_true is not None else None,
     }
