@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Iterator
+from functools import cache
 from typing import Any
 
-import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import segreplay as sr
@@ -18,8 +18,9 @@ from segreplay import _core, datasets
 from segreplay.execution import default_environment
 
 
-@pytest.fixture(scope="module")
-def base() -> dict[str, Any]:
+@cache
+def _base() -> dict[str, Any]:
+    # Not a fixture: hypothesis would repr it (77 kB) for every example.
     plane = {
         "point": [0.45, 0.0, 0.0],
         "normal": [0.0, 0.0, 1.0],
@@ -61,20 +62,20 @@ def _mutate(
     return d, path
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=300, deadline=None)
 @given(which=st.integers(0, 10_000), value=st.sampled_from(BAD), delete=st.booleans())
-def test_the_loader_refuses_or_accepts(base: dict[str, Any], which: int, value: Any, delete: bool) -> None:
-    d, path = _mutate(base, which, value, delete)
+def test_the_loader_refuses_or_accepts(which: int, value: Any, delete: bool) -> None:
+    d, path = _mutate(_base(), which, value, delete)
     try:
         sr.TaskProgram.from_dict(d)
     except sr.DataError as e:
         assert "\n" not in str(e), path
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=60, deadline=None)
 @given(which=st.integers(0, 10_000), value=st.sampled_from(BAD), delete=st.booleans())
-def test_the_binding_refuses_or_runs(base: dict[str, Any], which: int, value: Any, delete: bool) -> None:
-    d, path = _mutate(base, which, value, delete)
+def test_the_binding_refuses_or_runs(which: int, value: Any, delete: bool) -> None:
+    d, path = _mutate(_base(), which, value, delete)
     try:
         _core.replay_program(d, "planar2", default_environment(), False, 5.0, 0.05, 3e-6, 0.0, 0, None, {})
     except (sr.DataError, TypeError) as e:

@@ -97,8 +97,13 @@ def _vec3(x: Any, field: str, unit: bool = False) -> Array:
     if not isinstance(x, list | tuple | np.ndarray) or len(x) != 3:
         raise _fail(field, "expected 3 numbers")
     v = np.array([_num(c, f"{field}[{i}]") for i, c in enumerate(x)], dtype=np.float64)
-    if unit and abs(float(np.linalg.norm(v)) - 1.0) > UNIT_TOL:
-        raise _fail(field, f"must be a unit vector, has norm {float(np.linalg.norm(v))!r}")
+    if unit:
+        # A unit vector has no entry above 1: refuse huge ones before squaring
+        # them (1e300² overflows).
+        big = float(np.max(np.abs(v)))
+        norm = float(np.linalg.norm(v)) if big <= 2.0 else big
+        if abs(norm - 1.0) > UNIT_TOL:
+            raise _fail(field, f"must be a unit vector, has norm {norm!r}")
     return v
 
 
