@@ -323,3 +323,21 @@ pub fn arm_model(py: Python<'_>, name: &str) -> PyResult<segreplay::model::ArmMo
         )),
     }
 }
+
+/// A demonstration's `t (N,)`, `p (N,3)` and `f (N,3)` float64 arguments,
+/// shape-checked against each other.
+pub fn demo_arrays<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    p: &Bound<'py, PyAny>,
+    f: &Bound<'py, PyAny>,
+) -> PyResult<(F64Array<'py>, F64Array<'py>, F64Array<'py>)> {
+    let t = f64_array(py, t, "t")?;
+    check_shape(py, &t, "t", &[None], "(N,)")?;
+    let n = t.shape[0];
+    let p = f64_array(py, p, "p")?;
+    check_shape(py, &p, "p", &[Some(n), Some(3)], &format!("({n},3)"))?;
+    let f = f64_array(py, f, "f")?;
+    check_shape(py, &f, "f", &[Some(n), Some(3)], &format!("({n},3)"))?;
+    Ok((t, p, f))
+}

@@ -6,7 +6,7 @@ use pyo3::types::PyDict;
 use segreplay::estimation::impedance::{estimate_impedance as core_estimate, ImpedanceConfig, Model};
 use segreplay::estimation::rolling_wls::{rolling_wls as core_wls, WlsDiagnostics};
 
-use crate::conv::{check_shape, f64_array, flatten, flatten33, opt_f64_array, to_numpy, IntoPyResult};
+use crate::conv::{check_shape, demo_arrays, f64_array, flatten, flatten33, opt_f64_array, to_numpy, IntoPyResult};
 
 fn diagnostics_dict<'py>(py: Python<'py>, d: WlsDiagnostics, n: usize) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
@@ -69,13 +69,8 @@ fn estimate_impedance<'py>(
     derivative_order: usize,
     position_noise: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let t = f64_array(py, t, "t")?;
-    check_shape(py, &t, "t", &[None], "(N,)")?;
+    let (t, p, f) = demo_arrays(py, t, p, f)?;
     let n = t.shape[0];
-    let p = f64_array(py, p, "p")?;
-    check_shape(py, &p, "p", &[Some(n), Some(3)], &format!("({n},3)"))?;
-    let f = f64_array(py, f, "f")?;
-    check_shape(py, &f, "f", &[Some(n), Some(3)], &format!("({n},3)"))?;
     let w = opt_f64_array(py, weights, "weights")?;
     let cfg = ImpedanceConfig {
         window,

@@ -7,7 +7,9 @@ use segreplay::datasets::{contact_task, ContactTaskConfig, Plane};
 use segreplay::estimation::impedance::{ImpedanceConfig, Model};
 use segreplay::program::{analyze, Analysis, SegmentConfig};
 
-use crate::conv::{check_shape, data_error, f64_array, flatten, flatten33, program_dict, to_numpy, IntoPyResult};
+use crate::conv::{
+    check_shape, data_error, demo_arrays, f64_array, flatten, flatten33, program_dict, to_numpy, IntoPyResult,
+};
 
 fn analysis_dict<'py>(py: Python<'py>, a: Analysis, n: usize) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
@@ -44,13 +46,8 @@ fn segment<'py>(
     force_bias: Option<[f64; 3]>,
     path_rate: f64,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
-    let t = f64_array(py, t, "t")?;
-    check_shape(py, &t, "t", &[None], "(N,)")?;
+    let (t, p, f) = demo_arrays(py, t, p, f)?;
     let n = t.shape[0];
-    let p = f64_array(py, p, "p")?;
-    check_shape(py, &p, "p", &[Some(n), Some(3)], &format!("({n},3)"))?;
-    let f = f64_array(py, f, "f")?;
-    check_shape(py, &f, "f", &[Some(n), Some(3)], &format!("({n},3)"))?;
     let cfg = SegmentConfig {
         impedance: ImpedanceConfig {
             window,
