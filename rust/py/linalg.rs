@@ -3,7 +3,9 @@
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 
-use crate::conv::{data_error, f64_array, shape_str, to_numpy, IntoPyResult};
+use segreplay::linalg::{svd3_batch_into, Svd3Config};
+
+use crate::conv::{data_error, f64_array, numpy_uninit, shape_str, uninit_values, IntoPyResult};
 
 type Svd3Out<'py> = (
     Bound<'py, PyArrayDyn<f64>>,
@@ -26,22 +28,22 @@ fn svd3<'py>(py: Python<'py>, a: &Bound<'py, PyAny>) -> PyResult<Svd3Out<'py>> {
             None,
         ));
     }
-    let n = arr.data.len() / 9;
     let a: &[f64] = &arr.data; // a plain slice may cross into the GIL-free closure
-    let (u, s, vt) = py
-        .detach(|| {
-            let (mut u, mut s, mut vt) = (vec![0.0; 9 * n], vec![0.0; 3 * n], vec![0.0; 9 * n]);
-            segreplay::linalg::svd3_batch(a, &mut u, &mut s, &mut vt).map(|()| (u, s, vt))
-        })
-        .py(py)?;
     let lead = &arr.shape[..nd - 2];
     let mut s_shape = lead.to_vec();
     s_shape.push(3);
-    Ok((
-        to_numpy(py, u, &arr.shape)?,
-        to_numpy(py, s, &s_shape)?,
-        to_numpy(py, vt, &arr.shape)?,
-    ))
+    let (mut u, mut s, mut vt) = (
+        numpy_uninit(py, &arr.shape),
+        numpy_uninit(py, &s_shape),
+        numpy_uninit(py, &arr.shape),
+    );
+    {
+        let (u_out, s_out, vt_out) = (uninit_values(&mut u), uninit_values(&mut s), uninit_values(&mut vt));
+        py.detach(|| svd3_batch_into(a, u_out, s_out, vt_out, &Svd3Config::default()))
+            .py(py)?;
+    }
+    // On Ok, `svd3_batch_into` wrote every value of the three arrays.
+    Ok((u, s, vt))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

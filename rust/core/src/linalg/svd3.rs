@@ -29,6 +29,7 @@ use super::lanes::{dispatch, F64x4, Lane, Simd};
 #[cfg(target_arch = "x86_64")]
 use super::lanes_avx2::{Avx2x4, Pair};
 use crate::error::{check_finite, CoreError, Result};
+use std::mem::MaybeUninit;
 
 /// The decomposition `A = U diag(s) Vᵀ` of one 3×3 matrix (row-major arrays).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -114,6 +115,20 @@ pub fn svd3_batch(a: &[f64], u: &mut [f64], s: &mut [f64], vt: &mut [f64]) -> Re
 
 /// [`svd3_batch`] with explicit convergence settings.
 pub fn svd3_batch_with(a: &[f64], u: &mut [f64], s: &mut [f64], vt: &mut [f64], cfg: &Svd3Config) -> Result<()> {
+    svd3_batch_into(a, as_uninit(u), as_uninit(s), as_uninit(vt), cfg)
+}
+
+/// [`svd3_batch_with`] into uninitialised outputs (e.g. `Vec::spare_capacity_mut`
+/// or a fresh NumPy array), so that a caller need not zero 21 values per
+/// matrix that are overwritten anyway. On `Ok` every element of `u`, `s` and
+/// `vt` has been written; on `Err` none has.
+pub fn svd3_batch_into(
+    a: &[f64],
+    u: &mut [MaybeUninit<f64>],
+    s: &mut [MaybeUninit<f64>],
+    vt: &mut [MaybeUninit<f64>],
+    cfg: &Svd3Config,
+) -> Result<()> {
     if a.len() % 9 != 0 {
         return Err(CoreError::shape(
             "a",
@@ -122,12 +137,12 @@ pub fn svd3_batch_with(a: &[f64], u: &mut [f64], s: &mut [f64], vt: &mut [f64], 
         ));
     }
     let n = a.len() / 9;
-    for (name, buf, per) in [("u", &*u, 9), ("s", &*s, 3), ("vt", &*vt, 9)] {
-        if buf.len() != per * n {
+    for (name, len, per) in [("u", u.len(), 9), ("s", s.len(), 3), ("vt", vt.len(), 9)] {
+        if len != per * n {
             return Err(CoreError::shape(
                 name,
                 format!("{} values for {n} matrices", per * n),
-                format!("{}", buf.len()),
+                format!("{len}"),
             ));
         }
     }
@@ -141,9 +156,19 @@ pub fn svd3_batch_with(a: &[f64], u: &mut [f64], s: &mut [f64], vt: &mut [f64], 
     Ok(())
 }
 
+/// An initialised slice viewed as possibly-uninitialised (only ever written
+/// through with initialised values, so it stays initialised).
+fn as_uninit(x: &mut [f64]) -> &mut [MaybeUninit<f64>] {
+    // SAFETY: `MaybeUninit<f64>` has the layout of `f64`; the callee only
+    // writes initialised values, so `x` remains valid `f64`s.
+    unsafe { &mut *(x as *mut [f64] as *mut [MaybeUninit<f64>]) }
+}
+
+type Out<'a> = &'a mut [MaybeUninit<f64>];
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn batch_avx2(a: &[f64], u: &mut [f64], s: &mut [f64], vt: &mut [f64], cfg: &Svd3Config) {
+unsafe fn batch_avx2(a: &[f64], u: Out, s: Out, vt: Out, cfg: &Svd3Config) {
     // Two groups of four: two Jacobi chains in flight hide sqrt/div latency.
     batch::<Pair<Avx2x4>>(a, u, s, vt, cfg);
 }
@@ -152,7 +177,7 @@ unsafe fn batch_avx2(a: &[f64], u: &mut [f64], s: &mut [f64], vt: &mut [f64], cf
 const MAX_LANES: usize = 8;
 
 #[inline(always)]
-fn batch<L: Lane>(a: &[f64], u: &mut [f64], s: &mut [f64], vt: &mut [f64], cfg: &Svd3Config) {
+fn batch<L: Lane>(a: &[f64], u: Out, s: Out, vt: Out, cfg: &Svd3Config) {
     let lanes = L::LANES;
     debug_assert!(lanes <= MAX_LANES);
     let n = a.len() / 9;
@@ -187,11 +212,11 @@ fn batch<L: Lane>(a: &[f64], u: &mut [f64], s: &mut [f64], vt: &mut [f64], cfg: 
         );
         for l in 0..lanes {
             for e in 0..9 {
-                du[l * 9 + e] = soa_out[e * lanes + l];
-                dv[l * 9 + e] = soa_out[(9 + e) * lanes + l];
+                du[l * 9 + e].write(soa_out[e * lanes + l]);
+                dv[l * 9 + e].write(soa_out[(9 + e) * lanes + l]);
             }
             for e in 0..3 {
-                ds[l * 3 + e] = soa_out[(18 + e) * lanes + l];
+                ds[l * 3 + e].write(soa_out[(18 + e) * lanes + l]);
             }
         }
     }
@@ -200,10 +225,10 @@ fn batch<L: Lane>(a: &[f64], u: &mut [f64], s: &mut [f64], vt: &mut [f64], cfg: 
         let (uu, ss, vv) = kernel::<f64>(&m, cfg);
         for r in 0..3 {
             for c in 0..3 {
-                u[i * 9 + r * 3 + c] = uu[r][c];
-                vt[i * 9 + r * 3 + c] = vv[c][r];
+                u[i * 9 + r * 3 + c].write(uu[r][c]);
+                vt[i * 9 + r * 3 + c].write(vv[c][r]);
             }
-            s[i * 3 + r] = ss[r];
+            s[i * 3 + r].write(ss[r]);
         }
     }
 }
@@ -486,5 +511,30 @@ mod tests {
         a[12] = f64::NAN;
         let err = svd3_batch(&a, &mut u, &mut s, &mut vt).unwrap_err();
         assert_eq!(err, CoreError::data("a", Some(1), "non-finite value NaN"));
+    }
+
+    #[test]
+    fn uninitialised_outputs_match_the_initialised_path() {
+        // 11 matrices: two full groups of lanes and a scalar tail.
+        let a: Vec<f64> = (0..99).map(|i| ((i * 37 % 101) as f64 - 50.0) / 7.0).collect();
+        let (mut u, mut s, mut vt) = (vec![f64::NAN; 99], vec![f64::NAN; 33], vec![f64::NAN; 99]);
+        svd3_batch(&a, &mut u, &mut s, &mut vt).unwrap();
+        let (mut u2, mut s2, mut vt2) = (Vec::with_capacity(99), Vec::with_capacity(33), Vec::with_capacity(99));
+        svd3_batch_into(
+            &a,
+            &mut u2.spare_capacity_mut()[..99],
+            &mut s2.spare_capacity_mut()[..33],
+            &mut vt2.spare_capacity_mut()[..99],
+            &Svd3Config::default(),
+        )
+        .unwrap();
+        // SAFETY: svd3_batch_into returned Ok, so it wrote every value.
+        unsafe {
+            u2.set_len(99);
+            s2.set_len(33);
+            vt2.set_len(99);
+        }
+        assert!(u.iter().chain(&s).chain(&vt).all(|x| x.is_finite()));
+        assert_eq!((u, s, vt), (u2, s2, vt2));
     }
 }
