@@ -19,15 +19,20 @@ from .linalg import as_float64
 __all__ = ["Demonstration", "check_rows", "check_time"]
 
 
-def check_rows(x: ArrayLike, name: str, n: int | None, cols: int | None) -> NDArray[np.float64]:
+def check_rows(
+    x: ArrayLike, name: str, n: int | None, cols: int | None, *, finite: bool = True
+) -> NDArray[np.float64]:
     """``x`` as a finite float64 array of shape ``(n, cols)`` (``None`` = any),
-    or a :class:`DataError` naming ``name`` and the first bad row."""
+    or a :class:`DataError` naming ``name`` and the first bad row.
+
+    ``finite=False`` leaves the finite check to a core call that makes it
+    anyway (and names the same row), saving a pass over the data."""
     arr = as_float64(x, name)
     want = f"({'N' if n is None else n},{'k' if cols is None else cols})"
     if arr.ndim != 2 or (n is not None and arr.shape[0] != n) or (cols is not None and arr.shape[1] != cols):
         raise DataError(f"{name}: expected {want} float64, got {arr.shape}", name)
-    bad = ~np.isfinite(arr)
-    if bad.any():
+    bad = ~np.isfinite(arr) if finite else None
+    if bad is not None and bad.any():
         row = int(np.argmax(bad.any(axis=1)))
         raise DataError(f"{name}: non-finite value at row {row}", name, row)
     return np.ascontiguousarray(arr)

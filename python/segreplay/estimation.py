@@ -59,12 +59,13 @@ class WlsDiagnostics:
 def _wls_inputs(
     phi: ArrayLike, y: ArrayLike, weights: ArrayLike | None, ridge: float | ArrayLike
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64] | None, NDArray[np.float64]]:
-    phi_a = check_rows(phi, "phi", None, None)
-    y_a = check_rows(y, "y", len(phi_a), None)
+    # The core checks finiteness (naming the first bad row): not twice.
+    phi_a = check_rows(phi, "phi", None, None, finite=False)
+    y_a = check_rows(y, "y", len(phi_a), None, finite=False)
     w = (
         None
         if weights is None
-        else check_rows(np.asarray(weights).reshape(-1, 1), "weights", len(phi_a), 1)[:, 0]
+        else check_rows(np.asarray(weights).reshape(-1, 1), "weights", len(phi_a), 1, finite=False)[:, 0]
     )
     r = np.atleast_1d(as_float64(ridge, "ridge")).ravel()
     return phi_a, y_a, None if w is None else np.ascontiguousarray(w), np.ascontiguousarray(r)

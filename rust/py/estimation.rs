@@ -4,9 +4,12 @@ use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use segreplay::estimation::impedance::{estimate_impedance as core_estimate, ImpedanceConfig, Model};
-use segreplay::estimation::rolling_wls::{rolling_wls as core_wls, WlsDiagnostics};
+use segreplay::estimation::rolling_wls::{rolling_wls_into, WlsConfig, WlsDiagnostics, RANK_RTOL};
 
-use crate::conv::{check_shape, demo_arrays, f64_array, flatten, flatten33, opt_f64_array, to_numpy, IntoPyResult};
+use crate::conv::{
+    check_shape, demo_arrays, f64_array, flatten, flatten33, numpy_uninit, opt_f64_array, to_numpy, uninit_values,
+    IntoPyResult,
+};
 
 fn diagnostics_dict<'py>(py: Python<'py>, d: WlsDiagnostics, n: usize) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
@@ -43,13 +46,18 @@ fn rolling_wls<'py>(
     // Plain slices may cross into the GIL-free closure.
     let (phi_s, y_s, ridge_s): (&[f64], &[f64], &[f64]) = (&phi.data, &y.data, &ridge.data);
     let w_s: Option<&[f64]> = w.as_ref().map(|w| &*w.data);
-    let (theta, diag) = py
-        .detach(|| {
-            let mut theta = vec![0.0; n * k * m];
-            core_wls(phi_s, y_s, n, k, m, w_s, window, ridge_s, &mut theta).map(|d| (theta, d))
-        })
+    let cfg = WlsConfig {
+        window,
+        ridge: ridge_s.to_vec(),
+        rank_rtol: RANK_RTOL,
+    };
+    let mut theta = numpy_uninit(py, &[n, k, m]);
+    let out = uninit_values(&mut theta);
+    let diag = py
+        .detach(|| rolling_wls_into(phi_s, y_s, n, k, m, w_s, &cfg, out))
         .py(py)?;
-    Ok((to_numpy(py, theta, &[n, k, m])?, diagnostics_dict(py, diag, n)?))
+    // On Ok, `rolling_wls_into` wrote every value of theta.
+    Ok((theta, diagnostics_dict(py, diag, n)?))
 }
 
 /// Impedance estimation over a sliding window: a dict of arrays.

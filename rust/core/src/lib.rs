@@ -19,5 +19,6 @@ pub mod program;
 pub mod replay;
 pub mod rollout;
 pub mod sim;
+mod uninit;
 
 pub use error::{CoreError, Result};

@@ -25,7 +25,10 @@
 
 mod kernel;
 
+use std::mem::MaybeUninit;
+
 use crate::error::{check_finite, CoreError, Result};
+use crate::uninit::as_uninit;
 use kernel::{swap, Out, Problem};
 
 /// Largest number of regressors `k` (columns of `φ`).
@@ -135,6 +138,22 @@ pub fn rolling_wls_with(
     rolling_wls_kernel(phi, y, n, k, m, weights, cfg, theta_out, Kernel::Auto)
 }
 
+/// [`rolling_wls_with`] into an uninitialised `theta_out` (e.g. a fresh
+/// NumPy array): on `Ok` every element has been written, on `Err` none.
+#[allow(clippy::too_many_arguments)]
+pub fn rolling_wls_into(
+    phi: &[f64],
+    y: &[f64],
+    n: usize,
+    k: usize,
+    m: usize,
+    weights: Option<&[f64]>,
+    cfg: &WlsConfig,
+    theta_out: &mut [MaybeUninit<f64>],
+) -> Result<WlsDiagnostics> {
+    run(phi, y, n, k, m, weights, cfg, theta_out, Kernel::Auto)
+}
+
 fn expect_len(field: &str, len: usize, dims: &[usize], names: &str) -> Result<()> {
     let want = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
     let shape = dims.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(",");
@@ -165,6 +184,21 @@ pub fn rolling_wls_kernel(
     weights: Option<&[f64]>,
     cfg: &WlsConfig,
     theta_out: &mut [f64],
+    kernel: Kernel,
+) -> Result<WlsDiagnostics> {
+    run(phi, y, n, k, m, weights, cfg, as_uninit(theta_out), kernel)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run(
+    phi: &[f64],
+    y: &[f64],
+    n: usize,
+    k: usize,
+    m: usize,
+    weights: Option<&[f64]>,
+    cfg: &WlsConfig,
+    theta_out: &mut [MaybeUninit<f64>],
     kernel: Kernel,
 ) -> Result<WlsDiagnostics> {
     if k == 0 || k > MAX_K {

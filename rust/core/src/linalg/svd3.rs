@@ -29,6 +29,7 @@ use super::lanes::{dispatch, F64x4, Lane, Simd};
 #[cfg(target_arch = "x86_64")]
 use super::lanes_avx2::{Avx2x4, Pair};
 use crate::error::{check_finite, CoreError, Result};
+use crate::uninit::as_uninit;
 use std::mem::MaybeUninit;
 
 /// The decomposition `A = U diag(s) Vᵀ` of one 3×3 matrix (row-major arrays).
@@ -154,14 +155,6 @@ pub fn svd3_batch_into(
         _ => batch::<F64x4<false>>(a, u, s, vt, cfg),
     }
     Ok(())
-}
-
-/// An initialised slice viewed as possibly-uninitialised (only ever written
-/// through with initialised values, so it stays initialised).
-fn as_uninit(x: &mut [f64]) -> &mut [MaybeUninit<f64>] {
-    // SAFETY: `MaybeUninit<f64>` has the layout of `f64`; the callee only
-    // writes initialised values, so `x` remains valid `f64`s.
-    unsafe { &mut *(x as *mut [f64] as *mut [MaybeUninit<f64>]) }
 }
 
 type Out<'a> = &'a mut [MaybeUninit<f64>];

@@ -10,6 +10,8 @@
 //! and 128 leaving samples at a time, so memory never grows with `W`. Samples
 //! outside the data get weight 0, so edges take the interior's code path.
 
+use std::mem::MaybeUninit;
+
 use crate::linalg::lanes::{dispatch, F64x4, Lane, Simd};
 #[cfg(target_arch = "x86_64")]
 use crate::linalg::lanes_avx2::Avx2x4;
@@ -35,7 +37,7 @@ pub(super) struct Problem<'a> {
 
 /// Where the windows' results go (indexed by sample).
 pub(super) struct Out<'a> {
-    pub theta: &'a mut [f64],
+    pub theta: &'a mut [MaybeUninit<f64>], // every element written once
     pub rank: &'a mut [usize],
     pub cond: &'a mut [f64],
 }
@@ -499,7 +501,7 @@ fn solve<L: Lane>(p: &Problem, k: usize, m: usize, t: usize, st: &mut Sums<L>, o
         a[..m].swap_with_slice(&mut b[..m]);
     }
     let km = k * m;
-    let mut rows: [&mut [f64]; MAX_LANES] = std::array::from_fn(|_| &mut [][..]);
+    let mut rows: [&mut [MaybeUninit<f64>]; MAX_LANES] = std::array::from_fn(|_| &mut [][..]);
     for (row, o) in rows.iter_mut().zip(out.iter_mut()).take(L::LANES) {
         *row = &mut o.theta[t * km..][..km];
     }
@@ -507,7 +509,7 @@ fn solve<L: Lane>(p: &Problem, k: usize, m: usize, t: usize, st: &mut Sums<L>, o
     for (c, z) in st.z[..km].iter().enumerate() {
         z.store(&mut buf);
         for (row, &x) in rows.iter_mut().zip(&buf).take(L::LANES) {
-            row[c] = x;
+            row[c].write(x);
         }
     }
     let (mut rb, mut cb) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
