@@ -7,6 +7,7 @@ pub mod config;
 pub mod constraints;
 pub mod contact;
 pub mod path;
+pub mod pooled;
 pub mod segment;
 pub mod types;
 pub mod validate;

@@ -5,25 +5,29 @@
 //!    `f_on > f_off` with a minimum dwell, then each boundary moved to the
 //!    force onset / release (the estimator lags by half a window; the force
 //!    does not).
-//! 3. Inside each contact, only windows lying wholly inside it (no
-//!    transient straddling the onset) are classified by their number of
-//!    constrained directions, each of which must carry a sustained push of
-//!    the mean contact force ([`surface_count`]: friction, sliding or the
-//!    stick bristle, is bounded by `μ F_n` and is no surface); windows with
-//!    a stiff direction that does not push are left out; short runs are
-//!    absorbed; each remaining run is one contact segment.
-//! 4. Per segment the directions are aggregated over its cleanest windows
-//!    ([`aggregate`]); the normal's sign comes from the mean contact force.
+//! 3. Inside each contact, windows lying wholly inside it are labelled by
+//!    their number of constrained directions ([`surface_count`]); their
+//!    runs are only proposals of where the constrained set changes.
+//! 4. Each proposed part gets one pooled fit over all of its samples
+//!    ([`pooled_constraint`]: friction along the sliding velocity removed,
+//!    sticking and turning samples left out), which sees the normal's
+//!    micro-motion that a single window misses. Neighbouring parts whose
+//!    pooled constraints agree, or of which one cannot tell, are merged and
+//!    fitted again; the boundaries between the remaining parts are refined
+//!    ([`refine_internal`]); the normal's sign comes from the mean contact
+//!    force. A part too short to fit falls back to the windows' [`aggregate`].
 
 use super::build::{contact_segment, free_segment, refine_internal, set_exits, RefineCtx};
 use super::config::{Analysis, SegmentConfig};
-use super::constraints::{aggregate, count, stable_runs, surface_count, window_svds, Constraint, WindowSvd};
+use super::constraints::{aggregate, count, stable_runs, surface_count, window_svds, WindowSvd};
 use super::contact::{
     force_stats, free_mask, hysteresis_intervals, magnitude, quantile, quiet_samples, refine_boundaries,
 };
+use super::pooled::{pooled_constraint, span_angle_deg, PoolSettings, Pooled, Recording};
 use super::types::{AnalysisParams, Segment, Source, TaskProgram};
 use crate::error::Result;
 use crate::estimation::impedance::{estimate_impedance, Model};
+use crate::estimation::savgol::SavGol;
 
 fn rows(x: &[f64]) -> Vec<[f64; 3]> {
     x.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
@@ -38,6 +42,19 @@ fn mean_direction(f: &[[f64; 3]], bias: &[f64; 3]) -> [f64; 3] {
     let m: [f64; 3] = std::array::from_fn(|a| f.iter().map(|x| x[a] - bias[a]).sum::<f64>());
     let n = dot(&m, &m).sqrt().max(f64::MIN_POSITIVE);
     m.map(|x| x / n)
+}
+
+/// Two neighbouring parts of a contact are one when their pooled
+/// constraints agree (as many directions, spans within 5°), or when either
+/// cannot tell (no fit, or a count not settled by the motion).
+fn agree(a: &Option<Pooled>, b: &Option<Pooled>) -> bool {
+    match (a, b) {
+        (Some(x), Some(y)) => {
+            let (dx, dy) = (&x.constraint.directions, &y.constraint.directions);
+            !x.conclusive || !y.conclusive || (dx.len() == dy.len() && span_angle_deg(dx, dy) < 5.0)
+        }
+        _ => true,
+    }
 }
 
 /// Segments a demonstration into a [`TaskProgram`] (see the module docs).
@@ -119,6 +136,27 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
     let min_run = ((cfg.min_segment / dt).round() as usize).max(1);
     let ratio = cfg.constrained_ratio;
 
+    // Smoothed positions and velocities for the pooled fits.
+    let order = cfg.impedance.derivative_order;
+    let sg_half = ((cfg.impedance.derivative_window / dt / 2.0).round() as usize).max(order / 2 + 1);
+    let sg = SavGol::new(sg_half, order)?;
+    let ps3 = rows(&sg.apply(p, n, 3, 0, dt)?);
+    let vs3 = rows(&sg.apply(p, n, 3, 1, dt)?);
+    let rec = Recording {
+        p: &ps3,
+        v: &vs3,
+        f: &f3,
+        bias: &stats.bias,
+        excited: &est.excited,
+        noise_std: est.noise_std,
+    };
+    let pool_cfg = PoolSettings {
+        ratio,
+        push_share: cfg.push_share,
+        snr: cfg.impedance.excitation_snr,
+        margin: half,
+        correlation: 2 * sg_half + 1,
+    };
     let mut segments: Vec<Segment> = Vec::new();
     let mut prev = 0usize;
     for &(a, b) in &contacts {
@@ -172,55 +210,58 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
         if a > prev {
             segments.push(free_segment(t, &p3, prev, a, step));
         }
-        // Each run's constraint, then the boundaries between runs moved to
-        // the onset / release of the force along the direction that changes.
-        let cons: Vec<Option<Constraint>> = subs.iter().map(|s| aggregate(svds, &est.k, &s.3, s.2)).collect();
-        for j in 1..subs.len() {
-            let (lo, hi) = (subs[j - 1].0 + 2, subs[j].1.saturating_sub(1));
-            if let (Some(c0), Some(c1)) = (&cons[j - 1], &cons[j]) {
-                let r = &RefineCtx {
-                    p: &p3,
-                    f: &f3,
-                    bias: &stats.bias,
-                    window: w,
-                };
-                let cut = refine_internal(r, (c0, &subs[j - 1].3), (c1, &subs[j].3), subs[j].0, lo, hi);
-                subs[j - 1].1 = cut - 1;
-                subs[j].0 = cut;
+        // Each run's constraint from one pooled fit over it; neighbours that
+        // agree, or of which one cannot tell (its next direction never moved
+        // enough to show it is soft), become one part and are fitted again.
+        let pool = |s: usize, e: usize| pooled_constraint(&rec, (s, e), &pool_cfg);
+        let mut parts: Vec<(usize, usize, Option<Pooled>)> = subs.iter().map(|s| (s.0, s.1, pool(s.0, s.1))).collect();
+        while let Some(j) = (1..parts.len()).find(|&j| agree(&parts[j - 1].2, &parts[j].2)) {
+            let (s0, e1) = (parts[j - 1].0, parts[j].1);
+            parts[j - 1] = (s0, e1, pool(s0, e1));
+            parts.remove(j);
+        }
+        // The boundaries between parts moved to the onset / release of the
+        // force along the direction that changes, then each part fitted over
+        // its refined span (a fit straddling a slide into a wall mixes both).
+        if parts.len() > 1 {
+            let r = &RefineCtx {
+                p: &p3,
+                f: &f3,
+                bias: &stats.bias,
+                window: w,
+            };
+            for j in 1..parts.len() {
+                let (lo, hi) = (parts[j - 1].0 + 2, parts[j].1.saturating_sub(1));
+                if let (Some(c0), Some(c1)) = (&parts[j - 1].2, &parts[j].2) {
+                    let cut = refine_internal(
+                        r,
+                        (&c0.constraint, &c0.samples),
+                        (&c1.constraint, &c1.samples),
+                        parts[j].0,
+                        lo,
+                        hi,
+                    );
+                    parts[j - 1].1 = cut - 1;
+                    parts[j].0 = cut;
+                }
+            }
+            for part in parts.iter_mut() {
+                let count = part.2.as_ref().map(|x| x.constraint.directions.len());
+                if let Some(new) = pool(part.0, part.1).filter(|x| Some(x.constraint.directions.len()) == count) {
+                    part.2 = Some(new);
+                }
             }
         }
-        // Re-aggregated over the windows wholly inside the refined spans
-        // (a window straddling a slide into a wall mixes both constraints).
-        let cons: Vec<Option<Constraint>> = if subs.len() > 1 {
-            subs.iter()
-                .zip(cons)
-                .map(|(s, con)| {
-                    let inner: Vec<usize> =
-                        s.3.iter()
-                            .copied()
-                            .filter(|&i| i >= s.0 + half && i + w <= s.1 + half + 1)
-                            .collect();
-                    if inner.is_empty() {
-                        con
-                    } else {
-                        aggregate(svds, &est.k, &inner, s.2).or(con)
-                    }
-                })
-                .collect()
-        } else {
-            cons
-        };
-        for ((start, end, _, _), con) in subs.into_iter().zip(cons) {
-            segments.push(contact_segment(
-                t,
-                &p3,
-                &f3,
-                &stats.bias,
-                (start, end),
-                con,
-                identified,
-                step,
-            ));
+        for (start, end, pooled) in parts {
+            // Without a pooled fit (too short a contact): the windows' aggregate.
+            let (con, ok) = match pooled {
+                Some(x) => (Some(x.constraint), x.identified),
+                None => {
+                    let inner: Vec<usize> = (start..=end).filter(|&i| svds[i].is_some()).collect();
+                    (aggregate(svds, &est.k, &inner, 1), identified)
+                }
+            };
+            segments.push(contact_segment(t, &p3, &f3, &stats.bias, (start, end), con, ok, step));
         }
         prev = b;
     }

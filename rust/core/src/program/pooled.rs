@@ -1,0 +1,267 @@
+//! The constraint of a whole segment from one pooled fit (DESIGN.md §
+//! Constraints), rather than from per-window decisions.
+//!
+//! A tool pressed on a stiff surface moves along the normal only as much as
+//! the push varies (`ΔF/k`: tens of µm over seconds, a few µm inside one
+//! 0.3 s window, near the position noise). Windows are then rarely
+//! identifiable along the normal, and at an edge a window sees one
+//! combination of the two normals at a time. Over the whole segment the
+//! push varies enough: one fit `g = c + K (p − p̄)` over all of its samples
+//! identifies `K` along every direction the tool moved in.
+//!
+//! Friction (DESIGN.md: it tilts the force, and leaks into `K` at stroke
+//! reversals) is handled before the fit. While sliding, Coulomb friction on
+//! the environment lies along the sliding velocity `v̂`, which is tangent to
+//! every surface touched, so `g = f − (f·v̂) v̂` is the constraint force
+//! alone; samples where the tool sticks or turns (slow, where the bristle
+//! spring and the reversal act) or moves into / out of the surface (`v̂`
+//! along the force) are left out. Without sliding (a press) all samples are
+//! used and each constrained direction must carry push
+//! ([`surface_count`](super::constraints::surface_count)'s test).
+
+use super::constraints::Constraint;
+use crate::linalg::svd3;
+use nalgebra::DMatrix;
+
+/// The recording as the pooled fit needs it (bias-free force not yet formed).
+pub struct Recording<'a> {
+    /// Smoothed positions, m.
+    pub p: &'a [[f64; 3]],
+    /// Velocities, m/s.
+    pub v: &'a [[f64; 3]],
+    /// Forces, N.
+    pub f: &'a [[f64; 3]],
+    /// Force bias, N.
+    pub bias: &'a [f64; 3],
+    /// The directions the recording moved in (the fit's regressors).
+    pub excited: &'a [[f64; 3]],
+    /// Position noise σ per base axis, m.
+    pub noise_std: [f64; 3],
+}
+
+/// Settings of [`pooled_constraint`].
+pub struct PoolSettings {
+    /// A direction is constrained when its stiffness is at least this
+    /// fraction of the largest.
+    pub ratio: f64,
+    /// Push share of [`SegmentConfig::push_share`](super::SegmentConfig::push_share).
+    pub push_share: f64,
+    /// A constrained direction must have moved this many noise σ.
+    pub snr: f64,
+    /// Samples left out at each end of the span (onset / release transients).
+    pub margin: usize,
+    /// Samples per independent residual (the smoothing window).
+    pub correlation: usize,
+}
+
+/// A segment's pooled constraint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pooled {
+    /// Directions (by decreasing stiffness, sign not yet fixed) and stiffness.
+    pub constraint: Constraint,
+    /// Every constrained direction moved more than `snr` noise σ.
+    pub identified: bool,
+    /// The count is settled: the next direction moved enough to show it is
+    /// soft (within 3 standard errors). A short stretch that did not is no
+    /// evidence of a change of the constrained set.
+    pub conclusive: bool,
+    /// The samples that entered the fit.
+    pub samples: Vec<usize>,
+}
+
+fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+type M3 = [[f64; 3]; 3];
+
+fn mat_mul(a: &M3, b: &M3) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+fn quad(m: &M3, d: &[f64; 3]) -> f64 {
+    (0..3).map(|a| d[a] * (0..3).map(|b| m[a][b] * d[b]).sum::<f64>()).sum()
+}
+
+fn projector(e: &[[f64; 3]]) -> M3 {
+    std::array::from_fn(|a| std::array::from_fn(|b| e.iter().map(|d| d[a] * d[b]).sum()))
+}
+
+/// The samples of `a..=b` (less the margin) that enter the fit, each with
+/// its force `g` (bias removed; friction removed when sliding).
+fn samples(r: &Recording, (a, b): (usize, usize), s: &PoolSettings) -> (Vec<usize>, Vec<[f64; 3]>, bool) {
+    let (lo, hi) = if b >= a + 2 * s.margin + 4 * s.correlation {
+        (a + s.margin, b - s.margin)
+    } else {
+        (a, b)
+    };
+    let g = |i: usize| -> [f64; 3] { std::array::from_fn(|c| r.f[i][c] - r.bias[c]) };
+    let speed = |i: usize| dot(&r.v[i], &r.v[i]).sqrt();
+    let mut speeds: Vec<f64> = (lo..=hi).map(speed).collect();
+    let fast = super::contact::quantile(&mut speeds, 0.9);
+    // Sliding: well above the stick speed (1 cm/s, far above the velocity
+    // noise of a smoothed position) and at a fair fraction of the stroke
+    // speed, tangentially (|v̂·ĝ| ≤ 0.5; friction alone tilts by ≤ atan μ).
+    let slide_min = (0.3 * fast).max(0.01);
+    let sliding: Vec<usize> = (lo..=hi)
+        .filter(|&i| {
+            let (sp, gi) = (speed(i), g(i));
+            let gn = dot(&gi, &gi).sqrt();
+            sp >= slide_min && gn > 0.0 && dot(&r.v[i], &gi).abs() <= 0.5 * sp * gn
+        })
+        .collect();
+    if sliding.len() >= 4 * s.correlation.max(1) {
+        let forces = sliding
+            .iter()
+            .map(|&i| {
+                let (gi, sp) = (g(i), speed(i));
+                let vh = r.v[i].map(|x| x / sp);
+                let along = dot(&gi, &vh);
+                std::array::from_fn(|c| gi[c] - along * vh[c])
+            })
+            .collect();
+        (sliding, forces, true)
+    } else {
+        let idx: Vec<usize> = (lo..=hi).collect();
+        let forces = idx.iter().map(|&i| g(i)).collect();
+        (idx, forces, false)
+    }
+}
+
+/// The constraint of the span `a..=b` from one fit over it (module docs).
+/// `None` when too few samples or no excited direction.
+pub fn pooled_constraint(r: &Recording, span: (usize, usize), s: &PoolSettings) -> Option<Pooled> {
+    let (idx, g, sliding) = samples(r, span, s);
+    let n = idx.len();
+    let nr = r.excited.len();
+    if nr == 0 || n < (nr + 2).max(2 * s.correlation) {
+        return None;
+    }
+    let nf = n as f64;
+    let pm: [f64; 3] = std::array::from_fn(|c| idx.iter().map(|&i| r.p[i][c]).sum::<f64>() / nf);
+    let gm: [f64; 3] = std::array::from_fn(|c| g.iter().map(|x| x[c]).sum::<f64>() / nf);
+    let (mut cpp, mut cgp, mut cgg) = ([[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3]);
+    for (k, &i) in idx.iter().enumerate() {
+        let dp: [f64; 3] = std::array::from_fn(|c| r.p[i][c] - pm[c]);
+        let dg: [f64; 3] = std::array::from_fn(|c| g[k][c] - gm[c]);
+        for a in 0..3 {
+            for b in 0..3 {
+                cpp[a][b] += dp[a] * dp[b] / nf;
+                cgp[a][b] += dg[a] * dp[b] / nf;
+                cgg[a][b] += dg[a] * dg[b] / nf;
+            }
+        }
+    }
+    // K = C_gp D (Dᵀ C_pp D)⁻¹ Dᵀ over the excited directions D.
+    let d = DMatrix::from_fn(3, nr, |a, j| r.excited[j][a]);
+    let cpp_m = DMatrix::from_fn(3, 3, |a, b| cpp[a][b]);
+    let a_m = d.transpose() * &cpp_m * &d;
+    let a_inv = a_m.clone().cholesky()?.inverse();
+    let pinv = &d * a_inv * d.transpose(); // C_pp⁺ on the excited span
+    let k_m = DMatrix::from_fn(3, 3, |a, b| cgp[a][b]) * &pinv;
+    let k: M3 = std::array::from_fn(|a| std::array::from_fn(|b| k_m[(a, b)]));
+    if k.iter().flatten().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let kt: M3 = std::array::from_fn(|a| std::array::from_fn(|b| k[b][a]));
+    let resid: M3 = {
+        let kck = mat_mul(&mat_mul(&k, &cpp), &kt);
+        std::array::from_fn(|a| std::array::from_fn(|b| cgg[a][b] - kck[a][b]))
+    };
+    let pinv3: M3 = std::array::from_fn(|a| std::array::from_fn(|b| pinv[(a, b)]));
+    let n_eff = (nf / s.correlation.max(1) as f64).max(1.0);
+    // Standard error of dᵀK d: residual force along d over the partial excursion.
+    let std_err = |dir: &[f64; 3]| (quad(&resid, dir).max(0.0) * quad(&pinv3, dir).max(0.0) / n_eff).sqrt();
+    let rms = |dir: &[f64; 3]| quad(&cpp, dir).max(0.0).sqrt();
+    let noise = |dir: &[f64; 3]| (0..3).map(|a| (dir[a] * r.noise_std[a]).powi(2)).sum::<f64>().sqrt();
+    let gn = dot(&gm, &gm).sqrt().max(f64::MIN_POSITIVE);
+    let u = gm.map(|x| x / gn);
+    let sym: M3 = std::array::from_fn(|a| std::array::from_fn(|b| 0.5 * (k[a][b] + k[b][a])));
+
+    // Candidate c: the constrained subspace E from the rows Eᵀ K (friction
+    // left in the tangential rows drops out), then the principal directions
+    // of sym(K) inside E.
+    let candidate = |c: usize| -> Vec<[f64; 3]> {
+        let mut e: Vec<[f64; 3]> = svd3(&k).vt[..c].to_vec();
+        for _ in 0..6 {
+            e = svd3(&mat_mul(&projector(&e), &k)).vt[..c].to_vec();
+        }
+        if c == 1 {
+            return e;
+        }
+        let pr = projector(&e);
+        svd3(&mat_mul(&mat_mul(&pr, &sym), &pr)).vt[..c].to_vec()
+    };
+    let mut soft_shown = true; // the direction after the accepted ones is confidently soft
+    for c in (1..=nr.min(3)).rev() {
+        let dirs = candidate(c);
+        let stiff: Vec<f64> = dirs.iter().map(|x| quad(&k, x)).collect();
+        let top = stiff.iter().fold(0.0f64, |m, &x| m.max(x));
+        let excited = dirs.iter().all(|x| rms(x) > s.snr * noise(x));
+        let inside = dirs.iter().map(|x| dot(x, &u).powi(2)).sum::<f64>().sqrt();
+        let pushes = sliding || dirs.iter().all(|x| dot(x, &u).abs() >= s.push_share);
+        let strong = top > 0.0 && stiff.iter().all(|&x| x >= s.ratio * top);
+        if c == 1 || (strong && excited && pushes && inside >= 1.0 - 0.5 * s.push_share) {
+            let identified = excited && top > 0.0;
+            // Two directions about equally stiff (an edge of two equal
+            // surfaces: K isotropic in their plane, only the plane is
+            // identifiable): the pair of the plane that shares the push
+            // evenly, ±45° about the force in it, so that each carries push.
+            let spread = stiff.iter().fold(0.0f64, |m, &x| m.max(top - x));
+            let err = dirs.iter().map(&std_err).fold(0.0f64, f64::max);
+            let dirs = if c == 2 && spread < (3.0 * err).max(0.1 * top) {
+                even_pair(&dirs, &u)
+            } else {
+                dirs
+            };
+            let stiffness = dirs.iter().map(|x| quad(&k, x).max(0.0)).collect();
+            return Some(Pooled {
+                constraint: Constraint {
+                    directions: dirs,
+                    stiffness,
+                    windows_used: n,
+                },
+                identified,
+                // Without sliding the stick bristle reads as a tangential
+                // stiffness: no evidence against a sliding neighbour's set.
+                conclusive: soft_shown && sliding,
+                samples: idx,
+            });
+        }
+        // Is the weakest direction of this candidate shown to be soft?
+        let weakest = (0..c).min_by(|&x, &y| stiff[x].total_cmp(&stiff[y])).unwrap_or(0);
+        let w = &dirs[weakest];
+        let top1 = quad(&k, &candidate(1)[0]).max(0.0);
+        soft_shown = stiff[weakest] + 3.0 * std_err(w) < s.ratio * top1 || !pushes;
+    }
+    None
+}
+
+/// The orthonormal pair spanning `e` (two directions) at ±45° about the
+/// projection of `u` into it (`e` itself if `u` is orthogonal to it).
+fn even_pair(e: &[[f64; 3]], u: &[f64; 3]) -> Vec<[f64; 3]> {
+    let (a, b) = (dot(&e[0], u), dot(&e[1], u));
+    let norm = (a * a + b * b).sqrt();
+    if norm < 1e-9 {
+        return e.to_vec();
+    }
+    let (ca, cb) = (a / norm, b / norm);
+    let along: [f64; 3] = std::array::from_fn(|i| ca * e[0][i] + cb * e[1][i]);
+    let across: [f64; 3] = std::array::from_fn(|i| -cb * e[0][i] + ca * e[1][i]);
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    vec![
+        std::array::from_fn(|i| h * (along[i] + across[i])),
+        std::array::from_fn(|i| h * (along[i] - across[i])),
+    ]
+}
+
+/// Largest principal angle between the spans of two direction sets, degrees.
+pub fn span_angle_deg(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+    let pb = projector(b);
+    a.iter()
+        .map(|d| {
+            let inside = quad(&pb, d).max(0.0).sqrt().min(1.0);
+            inside.acos().to_degrees()
+        })
+        .fold(0.0, f64::max)
+}
