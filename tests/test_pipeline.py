@@ -25,20 +25,10 @@ from segreplay.scoring import segmentation_scores
 SEEDS = {"wipe": range(10), "tilted": range(4), "wall": range(4), "edge": range(4)}
 
 # Known gaps, measured on this teacher (strict: an unexpected pass fails, so
-# the list must shrink as the segmentation improves).
-_SPLIT = "the edge contact is split into 3-5 contact segments (weakly excited x-z windows)"
-SEGMENTATION_GAPS = {
-    ("wall", 0): "a spurious second constrained direction (stiffness ~0)",
-    ("wall", 3): "the wall normal is tilted ~4 deg towards z",
-    ("edge", 0): "stiffness along the (arbitrary in-plane) normal 25.5 % off",
-    ("edge", 1): _SPLIT,
-    ("edge", 2): _SPLIT,
-    ("edge", 3): _SPLIT,
-}
-REPLAY_GAPS = {
-    ("edge", 1): "force error 16 % over the split edge segments",
-    ("edge", 2): "force error 17 % over the split edge segments",
-}
+# the list must shrink as the segmentation improves). None left since the
+# pooled segment-level constraint (program/pooled.rs).
+SEGMENTATION_GAPS: dict[tuple[str, int], str] = {}
+REPLAY_GAPS: dict[tuple[str, int], str] = {}
 
 
 def _cases(gaps: dict[tuple[str, int], str]) -> list[Any]:
