@@ -52,13 +52,21 @@ def wls_prefix(phi: np.ndarray, f: np.ndarray, w: np.ndarray, window: int, ridge
     return out
 
 
-def best_time(fn: Callable[[], object], repeats: int) -> float:
-    best = float("inf")
+def best_time(fn: Callable[[], object], repeats: int) -> tuple[float, float]:
+    """Best-of-``repeats`` wall time and CPU time of this thread, s.
+
+    Both sides run on this one thread (segreplay releases the GIL but does
+    not start threads), so the thread's CPU time is the fairer figure on a
+    shared machine: it does not count the time another process held the
+    core.
+    """
+    wall = cpu = float("inf")
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+        wall = min(wall, time.perf_counter() - t0)
+        cpu = min(cpu, time.thread_time() - c0)
+    return wall, cpu
 
 
 def cpu_name() -> str:
@@ -81,14 +89,14 @@ def main() -> None:
     print(
         f"machine: {cpu_name()}, {os.cpu_count()} cores; numpy {np.__version__}; segreplay {sr.__version__}"
     )
-    rows: list[tuple[str, float, float, str]] = []
+    rows: list[tuple[str, tuple[float, float], tuple[float, float], int, str]] = []
 
     # svd3: 300 000 matrices.
     n = 300_000
     mats = rng.standard_normal((n, 3, 3))
     t_np = best_time(lambda: np.linalg.svd(mats), repeats)
     t_sr = best_time(lambda: sr.svd3(mats), repeats)
-    rows.append(("svd3 (300k 3x3)", t_np, t_sr, f"{n / t_sr / 1e6:.2f} M matrices/s"))
+    rows.append(("svd3 (300k 3x3)", t_np, t_sr, n, "M matrices/s"))
 
     # rolling WLS: N = 60 000, k = 10, m = 3, W = 100 (numpy_reference.py's data).
     n, window, dt = 60_000, 100, 1e-3
@@ -101,11 +109,14 @@ def main() -> None:
     w = np.ones(n)
     t_np = best_time(lambda: wls_prefix(phi, f, w, window), repeats)
     t_sr = best_time(lambda: sr.rolling_wls(phi, f, window, weights=w, ridge=1e-9), repeats)
-    rows.append(("rolling_wls (N=60k, k=10, m=3, W=100)", t_np, t_sr, f"{n / t_sr / 1e6:.2f} M samples/s"))
+    rows.append(("rolling_wls (N=60k, k=10, m=3, W=100)", t_np, t_sr, n, "M samples/s"))
 
-    print(f"{'kernel':40s} {'numpy s':>10s} {'segreplay s':>12s} {'ratio':>8s}  throughput")
-    for name, a, b, thr in rows:
-        print(f"{name:40s} {a:10.4f} {b:12.5f} {a / b:7.1f}x  {thr}")
+    print(f"load average {os.getloadavg()[0]:.2f}")
+    print(f"{'kernel':40s} {'clock':>5s} {'numpy s':>10s} {'segreplay s':>12s} {'ratio':>8s}  throughput")
+    for name, a, b, count, unit in rows:
+        for j, clock in enumerate(("wall", "cpu")):
+            thr = f"{count / b[j] / 1e6:.2f} {unit}"
+            print(f"{name:40s} {clock:>5s} {a[j]:10.4f} {b[j]:12.5f} {a[j] / b[j]:7.1f}x  {thr}")
 
 
 if __name__ == "__main__":
