@@ -39,17 +39,17 @@ fn bench_rollout(c: &mut Criterion) {
         let impedance = CartesianImpedance::new(arm.clone(), gains);
         let mut ctrl = ArmController::try_new(impedance, TorqueFeedback::off(2), safety).expect("2 joints");
         let mut trace = Trace::with_capacity(2, TICKS);
-        g.bench_function(name, |b| {
-            b.iter(|| {
-                plant.reset(&q0, &JointVector::zeros()).expect("finite state");
-                let mut sp = ArraySetpoints::try_new(&positions, None, Some(&forces)).expect("valid arrays");
-                run(&mut plant, &mut ctrl, &mut sp, &mut trace).expect("runs");
-                black_box(Trace::row3(&trace.force_true, TICKS - 1))
-            })
-        });
-        // The press reached the table (checked once, outside the timing).
-        let f: Vector3<f64> = Trace::row3(&trace.force_true, TICKS - 1);
+        let mut once = || {
+            plant.reset(&q0, &JointVector::zeros()).expect("finite state");
+            let mut sp = ArraySetpoints::try_new(&positions, None, Some(&forces)).expect("valid arrays");
+            run(&mut plant, &mut ctrl, &mut sp, &mut trace).expect("runs");
+            Trace::row3(&trace.force_true, TICKS - 1)
+        };
+        // The press reaches the table (checked once, before the timing: a
+        // filtered-out bench never runs its closure).
+        let f: Vector3<f64> = once();
         assert!(f.z < -5.0, "{name}: the tip presses on the table ({f:?})");
+        g.bench_function(name, |b| b.iter(|| black_box(once())));
     }
     g.finish();
 }
