@@ -183,10 +183,16 @@ impl Plant {
         self.tau_m = *tau_motor;
         let h = self.config.dt / self.config.link_substeps as f64;
         let hm = h / self.config.motor_substeps as f64;
-        for _ in 0..self.config.link_substeps {
+        for s in 0..self.config.link_substeps {
             let (q, qd) = (self.rapier.q(), self.rapier.qd());
-            let k = self.arm.kinematics(&q);
-            let (tip, v) = (k.tip(), k.tip_velocity(&qd));
+            // The first substep starts from the state `read` has just evaluated
+            // (every state change ends in `read`): reuse its true tip state.
+            let (tip, v) = if s == 0 {
+                (self.readings.tip, self.readings.tip_velocity)
+            } else {
+                let k = self.arm.kinematics(&q);
+                (k.tip(), k.tip_velocity(&qd))
+            };
             let mut f_tool = *f_tip;
             for (state, surface) in self.contacts.iter_mut().zip(&self.config.environment.surfaces) {
                 f_tool += state.update(surface, &tip, &v).on_tool;
