@@ -17,7 +17,9 @@ presses 10 N into it for N ticks of 1 ms.
 - segreplay: ``segreplay.sim.run`` (the whole horizon in Rust): rapier
   links + motors + contact law + the full controller (Cartesian impedance,
   torque feedback, safety) every tick; rigid joints (the same model as
-  MuJoCo's) and the default flexible joints (two more states per joint).
+  MuJoCo's) and the default flexible joints (two more states per joint);
+  each at the default 4 rapier solver substeps and at 3 (``solver_substeps``:
+  ~17 % cheaper, planar2 still within the issue's accuracy bounds).
 
 Prints steps/s (best CPU time of R runs), the ratio segreplay/MuJoCo and
 × real time.
@@ -117,14 +119,14 @@ def mujoco_press(steps: int) -> tuple[Callable[[], object], Callable[[], float]]
     return run_once, tip_force
 
 
-def segreplay_press(steps: int, rigid: bool) -> Callable[[], sim.SimResult]:
+def segreplay_press(steps: int, rigid: bool, solver_substeps: int = 4) -> Callable[[], sim.SimResult]:
     arm = sim.Arm(rigid=rigid)  # default motor: B = 0.05 kg·m² (armature when rigid)
     tip = sim.tip_position(arm, Q0)
     ctrl = sim.Controller(stiffness=(1000.0, 0.0, 0.0), damping=(60.0, 0.0, 240.0))
     pos = np.tile(tip, (steps, 1))
     force = np.tile([0.0, 0.0, -PRESS], (steps, 1))
     env = sim.Environment()
-    return lambda: sim.run(arm, env, ctrl, pos, force=force, q0=Q0)
+    return lambda: sim.run(arm, env, ctrl, pos, force=force, q0=Q0, solver_substeps=solver_substeps)
 
 
 def main() -> None:
@@ -143,11 +145,13 @@ def main() -> None:
     label = "MuJoCo rollout (plant, constant torque)"
     print(f"{label:<52} {mj_rate:>10.0f} steps/s  {mj_rate / 1e3:>6.0f}x real time")
     print(f"{'':<52} final normal force {f_mj:.2f} N")
-    for label, rigid in (
-        ("segreplay sim.run, rigid joints (+ controller)", True),
-        ("segreplay sim.run, flexible joints (+ controller)", False),
+    for label, rigid, substeps in (
+        ("segreplay sim.run, rigid joints (+ controller)", True, 4),
+        ("segreplay sim.run, flexible joints (+ controller)", False, 4),
+        ("  the same, rigid, solver_substeps=3", True, 3),
+        ("  the same, flexible, solver_substeps=3", False, 3),
     ):
-        fn = segreplay_press(steps, rigid)
+        fn = segreplay_press(steps, rigid, substeps)
         res = fn()
         f_n = -res.force_true[-1, 2]
         if abs(f_n - PRESS) > 1.0:

@@ -147,6 +147,8 @@ def test_safety_stop_ends_the_run_with_its_reason() -> None:
         ({"arm": sim.Arm(rigid=True), "controller": sim.Controller(b0_ratio=0.2)}, "b0_ratio"),
         ({"dt": 0.0}, "dt"),
         ({"link_substeps": 0}, "link_substeps"),
+        ({"solver_substeps": 0}, "solver_substeps"),
+        ({"solver_substeps": 17}, "solver_substeps"),
         ({"seed": -1}, "seed"),
     ],
 )

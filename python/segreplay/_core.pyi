@@ -111,5 +111,6 @@ def sim_run(
     dt: float,
     link_substeps: int,
     motor_substeps: int,
+    solver_substeps: int,
 ) -> dict[str, Any]: ...
 def sim_tip_position(arm: str, q: NDArray[np.float64]) -> list[float]: ...

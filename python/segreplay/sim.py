@@ -314,6 +314,7 @@ def run(
     dt: float = 1e-3,
     link_substeps: int = 1,
     motor_substeps: int = 10,
+    solver_substeps: int = 4,
 ) -> SimResult:
     """Run the closed loop over per-tick set-points (one row per ``dt``).
 
@@ -327,6 +328,16 @@ def run(
         rest). Flexible joints start pre-loaded by gravity.
     seed : int
         Seed of the sensor noise.
+    dt : float
+        Control period, s (the controller runs once per ``dt``).
+    link_substeps, motor_substeps : int
+        rapier steps per ``dt``, and motor (rotor) substeps per rapier step.
+    solver_substeps : int
+        rapier's substeps per rapier step, which integrate the links
+        (1–16). Cost grows about linearly with them and the integration
+        error falls as 1/substeps: at 1 ms, planar2 keeps the energy within
+        2.7 % of the peak kinetic energy over 10 s with 4 (the default),
+        3.5 % with 3, 5.3 % with 2; 3 runs ~17 % faster than 4.
 
     Raises
     ------
@@ -357,9 +368,15 @@ def run(
     )
     if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
         raise DataError(f"seed: expected a non-negative int, got {seed!r}", "seed")
-    for name, v in (("link_substeps", link_substeps), ("motor_substeps", motor_substeps)):
-        if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or v < 1:
-            raise DataError(f"{name}: expected an int >= 1, got {v!r}", name)
+    for name, v, hi in (
+        ("link_substeps", link_substeps, None),
+        ("motor_substeps", motor_substeps, None),
+        ("solver_substeps", solver_substeps, 16),
+    ):
+        is_int = isinstance(v, (int, np.integer)) and not isinstance(v, bool)
+        if not is_int or v < 1 or (hi is not None and v > hi):
+            bound = ">= 1" if hi is None else f"in 1..{hi}"
+            raise DataError(f"{name}: expected an int {bound}, got {v!r}", name)
     out = _core.sim_run(
         arm.name,
         arm.rigid,
@@ -381,5 +398,6 @@ def run(
         _finite(dt, "dt", positive=True),
         int(link_substeps),
         int(motor_substeps),
+        int(solver_substeps),
     )
     return SimResult(**out)

@@ -81,7 +81,7 @@ fn build(spec: &Spec) -> Result<(Plant, ArmController)> {
 /// force bias (3), angle noise, torque noise).
 #[pyfunction]
 #[pyo3(signature = (arm, rigid, motors, surfaces, stiffness, damping, frame, b0_ratio, joint_damping, limits,
-                    position, velocity, force, q0, qd0, sensors, seed, dt, link_substeps, motor_substeps))]
+                    position, velocity, force, q0, qd0, sensors, seed, dt, link_substeps, motor_substeps, solver_substeps))]
 #[allow(clippy::too_many_arguments)]
 fn sim_run<'py>(
     py: Python<'py>,
@@ -105,6 +105,7 @@ fn sim_run<'py>(
     dt: f64,
     link_substeps: usize,
     motor_substeps: usize,
+    solver_substeps: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = arm_model(py, arm)?;
     let n = model.n();
@@ -153,6 +154,7 @@ fn sim_run<'py>(
             dt,
             link_substeps,
             motor_substeps,
+            solver_substeps,
         },
         arm: model,
         stiffness: fixed::<3>(py, stiffness, "stiffness")?,

@@ -8,10 +8,21 @@ use segreplay::sim::{Environment, MotorParams, Plant, PlantConfig};
 
 #[test]
 fn energy_stays_within_five_percent_of_peak_kinetic() {
+    check(4);
+}
+
+/// The faster setting: 3 rapier substeps per step (about 3.5 %).
+#[test]
+fn energy_with_three_solver_substeps() {
+    check(3);
+}
+
+fn check(solver_substeps: usize) {
     let arm = ArmModel::planar2();
     let config = PlantConfig {
         motors: vec![MotorParams::ideal(); 2],
         environment: Environment::free_space(),
+        solver_substeps,
         ..PlantConfig::new(2)
     };
     let mut plant = Plant::new(arm.clone(), config).unwrap();
@@ -39,7 +50,7 @@ fn energy_stays_within_five_percent_of_peak_kinetic() {
     }
     let (drift, bound) = (last_second - first_second, 0.05 * peak_kinetic);
     eprintln!(
-        "peak kinetic {peak_kinetic:.4} J; max |E − E₀| {worst:.3e} J ({:.2} % of it); \
+        "{solver_substeps} substeps: peak kinetic {peak_kinetic:.4} J; max |E − E₀| {worst:.3e} J ({:.2} % of it); \
          mean deviation 1st s {first_second:.3e} J, 10th s {last_second:.3e} J",
         100.0 * worst / peak_kinetic
     );

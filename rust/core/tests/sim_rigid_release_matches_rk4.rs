@@ -36,11 +36,23 @@ fn reference(arm: &ArmModel, start: (JointVector, JointVector)) -> Vec<JointVect
 
 /// The largest joint-angle error over 1 s with rapier stepping `dt`.
 fn max_error(arm: &ArmModel, start: (JointVector, JointVector), dt: f64, reference: &[JointVector]) -> f64 {
+    max_error_with(arm, start, dt, 4, reference)
+}
+
+/// [`max_error`] with `solver_substeps` of rapier per step.
+fn max_error_with(
+    arm: &ArmModel,
+    start: (JointVector, JointVector),
+    dt: f64,
+    solver_substeps: usize,
+    reference: &[JointVector],
+) -> f64 {
     let n = arm.n();
     let config = PlantConfig {
         motors: vec![MotorParams::ideal(); n],
         environment: Environment::free_space(),
         dt,
+        solver_substeps,
         ..PlantConfig::new(n)
     };
     let mut plant = Plant::new(arm.clone(), config).unwrap();
@@ -66,6 +78,23 @@ fn rigid_release_matches_rk4_and_converges() {
     let e2 = max_error(&arm, start, 5e-4, &reference);
     eprintln!(
         "max |q − q_rk4| over 1 s: {e1:.3e} rad at 1 ms, {e2:.3e} rad at 0.5 ms, ratio {:.2}",
+        e1 / e2
+    );
+    assert!(e1 <= 2e-2, "error {e1} rad at 1 ms");
+    assert!(e1 / e2 >= 1.8, "halving the step shrank the error only {:.2}×", e1 / e2);
+}
+
+/// The faster setting (3 rapier substeps instead of 4) still meets the
+/// planar2 bound and converges at first order.
+#[test]
+fn rigid_release_with_three_solver_substeps() {
+    let arm = ArmModel::planar2();
+    let start = (q0(), JointVector::zeros());
+    let reference = reference(&arm, start);
+    let e1 = max_error_with(&arm, start, 1e-3, 3, &reference);
+    let e2 = max_error_with(&arm, start, 5e-4, 3, &reference);
+    eprintln!(
+        "3 substeps: {e1:.3e} rad at 1 ms, {e2:.3e} rad at 0.5 ms, ratio {:.2}",
         e1 / e2
     );
     assert!(e1 <= 2e-2, "error {e1} rad at 1 ms");

@@ -51,6 +51,8 @@ fn bad_configurations_name_the_field() {
     assert_eq!(field(with(|c| c.dt = 0.0)), "dt");
     assert_eq!(field(with(|c| c.link_substeps = 0)), "link_substeps");
     assert_eq!(field(with(|c| c.motor_substeps = 0)), "motor_substeps");
+    assert_eq!(field(with(|c| c.solver_substeps = 0)), "solver_substeps");
+    assert_eq!(field(with(|c| c.solver_substeps = 17)), "solver_substeps");
     // A rigid joint may have no rotor inertia; a flexible one may not.
     assert!(with(|c| c.motors = vec![MotorParams::ideal(); 2]).is_ok());
 }

@@ -20,6 +20,12 @@ pub struct PlantConfig {
     pub link_substeps: usize,
     /// Motor substeps per rapier step (≥ 1, default 10).
     pub motor_substeps: usize,
+    /// rapier's own solver substeps per rapier step, which integrate the
+    /// links (1 ..= 16, default 4). The cost of a step grows about linearly
+    /// with them and the integration error falls as 1/substeps: at 1 ms,
+    /// planar2 keeps the energy within 2.7 % of the peak kinetic energy over
+    /// 10 s with 4, 3.5 % with 3, 5.3 % with 2 and 10.6 % with 1.
+    pub solver_substeps: usize,
 }
 
 impl PlantConfig {
@@ -33,6 +39,7 @@ impl PlantConfig {
             dt: 1e-3,
             link_substeps: 1,
             motor_substeps: 10,
+            solver_substeps: 4,
         }
     }
 }

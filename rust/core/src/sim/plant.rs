@@ -69,6 +69,10 @@ impl Plant {
                 return Err(CoreError::data(name, None, "must be ≥ 1"));
             }
         }
+        if !(1..=16).contains(&config.solver_substeps) {
+            let why = format!("must be in 1..=16, got {}", config.solver_substeps);
+            return Err(CoreError::data("solver_substeps", None, why));
+        }
         let h = config.dt / config.link_substeps as f64;
         let apparent = apparent_inertia(&arm);
         let mut motors = [MotorParams::ideal(); MAX_JOINTS];
@@ -87,7 +91,7 @@ impl Plant {
                 return Err(CoreError::data(format!("motors[{i}]"), None, reason));
             }
         }
-        let mut rapier = RapierArm::new(&arm, h)?;
+        let mut rapier = RapierArm::new(&arm, h, config.solver_substeps)?;
         rapier.set_joint_terms(&armature, &damping, &friction);
         let contacts = vec![ContactState::default(); config.environment.surfaces.len()];
         let noise = Noise::new(config.sensors.seed);

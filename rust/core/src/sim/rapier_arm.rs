@@ -45,15 +45,15 @@ fn internal(reason: &str) -> CoreError {
 }
 
 impl RapierArm {
-    /// The links of `model` at `q = 0`, stepped by `dt` seconds per step.
-    pub(crate) fn new(model: &ArmModel, dt: f64) -> Result<RapierArm> {
+    /// The links of `model` at `q = 0`, stepped by `dt` seconds per step in
+    /// `solver_substeps` of rapier's substeps.
+    pub(crate) fn new(model: &ArmModel, dt: f64, solver_substeps: usize) -> Result<RapierArm> {
         let mut world = PhysicsWorld::new();
         world.gravity = vec_to_rapier(model.gravity());
         world.integration_parameters.dt = dt;
-        // rapier's solver substeps (TGS-soft) integrate the multibody too: its
-        // 4 substeps per step keep the energy error at 2.7 % of the peak
-        // kinetic energy over 10 s at 1 ms; 1 substep gives 10.6 %.
-        world.integration_parameters.num_solver_iterations = 4;
+        // rapier's solver substeps (TGS-soft) integrate the multibody too
+        // (PlantConfig::solver_substeps: accuracy against cost).
+        world.integration_parameters.num_solver_iterations = solver_substeps;
         let base = world
             .bodies
             .insert(RigidBodyBuilder::fixed().pose(pose_to_rapier(model.base())));
