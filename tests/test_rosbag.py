@@ -311,3 +311,229 @@ def test_real_recording_pipeline_bag_to_stiffness(tmp_path: Path, rng: np.random
     contact = (clean.t > 1.5) & (clean.t < 2.7) & est.identifiable
     assert contact.sum() > 500
     assert np.median(est.K[contact, 2, 2]) == pytest.approx(k, rel=0.05)
+
+
+# ---------------------------------------------------------------- poses from /tf
+# A synthetic arm: three revolute joints on /tf (two in one TFMessage at 250 Hz, one at 100 Hz, the
+# slower one starting 3 ms later), an F/T sensor flange→ft_sensor_link and the tool sensor→tool0 on
+# /tf_static, and a camera on a branch (so the tree has two leaves). The ground truth below composes
+# 4×4 matrices from axis-angle (Rodrigues), independent of the code under test.
+
+AX, AY, AZ = np.eye(3)
+SENSOR_AXIS = np.array([1.0, 1.0, 0.0]) / np.sqrt(2.0)
+# child: (parent, translation, rotation axis, angle(t) or a constant angle for a static edge)
+ROBOT: dict[str, tuple[str, list[float], np.ndarray, Any]] = {
+    "link1": ("base_link", [0.0, 0.0, 0.33], AZ, lambda t: 0.3 * np.sin(np.pi * t)),
+    "link2": ("link1", [0.05, 0.0, 0.10], AY, lambda t: 0.4 + 0.2 * t),
+    "flange": ("link2", [0.0, 0.0, 0.45], AY, lambda t: -0.5 + 0.3 * np.sin(0.6 * np.pi * t)),
+    "ft_sensor_link": ("flange", [0.0, 0.0, 0.04], SENSOR_AXIS, 0.7),
+    "tool0": ("ft_sensor_link", [0.01, 0.0, 0.12], AZ, 0.4),
+    "camera_link": ("link2", [0.05, 0.0, 0.20], AX, 0.0),
+}
+FAST, SLOW, SLOW_START = 250.0, 100.0, 0.003  # /tf rates (Hz) and the 100 Hz edge's first stamp (s)
+TF_LATENCY_NS = 2_000_000  # bag receive time = header stamp + 2 ms
+
+
+def rodrigues(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    a = np.asarray(angle, dtype=np.float64)[:, None, None]
+    return np.eye(3) + np.sin(a) * k + (1 - np.cos(a)) * (k @ k)
+
+
+def edge_matrix(child: str, t: np.ndarray) -> np.ndarray:
+    _, offset, axis, angle = ROBOT[child]
+    h = np.zeros((len(t), 4, 4))
+    h[:, :3, :3] = rodrigues(axis, angle(t) if callable(angle) else np.full(len(t), angle))
+    h[:, :3, 3] = offset
+    h[:, 3, 3] = 1.0
+    return h
+
+
+def truth_pose(frame: str, t: np.ndarray, base: str = "base_link") -> np.ndarray:
+    """T_base_frame (N,4,4), multiplying the edges from ``base`` down to ``frame``."""
+    chain = [frame]
+    while chain[-1] != base:
+        chain.append(ROBOT[chain[-1]][0])
+    h = np.broadcast_to(np.eye(4), (len(t), 4, 4))
+    for child in reversed(chain[:-1]):
+        h = h @ edge_matrix(child, t)
+    return h
+
+
+def f_base_truth(t: np.ndarray) -> np.ndarray:
+    return np.column_stack([3.0 * np.sin(np.pi * t), -2.0 + t, -8.0 + 2.0 * np.cos(2 * np.pi * t)])
+
+
+def _tf_stamped(child: str, ns: int, t: float) -> Any:
+    parent, offset, axis, angle = ROBOT[child]
+    a = angle(t) if callable(angle) else angle
+    q = [*(axis * np.sin(a / 2)), np.cos(a / 2)]
+    return pose_msg(ns, parent, offset, q, child)
+
+
+def tf_msg(transforms: list[Any]) -> Any:
+    return T["tf2_msgs/msg/TFMessage"](transforms=transforms)
+
+
+def tf_topics(
+    duration: float = 2.0, wrench_frame: str = "ft_sensor_link"
+) -> dict[str, list[tuple[int, Any]]]:
+    """/tf (250 Hz: link1 + flange in one message; 100 Hz: link2), /tf_static (two latched messages),
+    and a 1 kHz wrench in ``wrench_frame`` (= Rᵀ f_base for the sensor frame's R)."""
+    tf: list[tuple[int, Any]] = []
+    for k in range(round(duration * FAST) + 1):
+        t, ns = k / FAST, T0_NS + round(k / FAST * 1e9)
+        tf.append((ns + TF_LATENCY_NS, tf_msg([_tf_stamped(c, ns, t) for c in ("link1", "flange")])))
+    for k in range(round((duration - SLOW_START) * SLOW)):
+        t = SLOW_START + k / SLOW
+        ns = T0_NS + round(t * 1e9)
+        tf.append((ns + TF_LATENCY_NS, tf_msg([_tf_stamped("link2", ns, t)])))
+    static = [
+        (T0_NS, tf_msg([_tf_stamped("ft_sensor_link", T0_NS, 0.0), _tf_stamped("tool0", T0_NS, 0.0)])),
+        (T0_NS + 1, tf_msg([_tf_stamped("camera_link", T0_NS, 0.0)])),
+    ]
+    tw = 4e-4 + np.arange(round(duration * 1000)) * 1e-3
+    r = truth_pose("ft_sensor_link", tw)[:, :3, :3]
+    f_sensor = np.einsum("nji,nj->ni", r, f_base_truth(tw))  # Rᵀ f
+    wrench = [
+        (T0_NS + round(t * 1e9) + TF_LATENCY_NS, wrench_msg(T0_NS + round(t * 1e9), wrench_frame, f))
+        for t, f in zip(tw, f_sensor, strict=True)
+    ]
+    return {"/tf": sorted(tf, key=lambda m: m[0]), "/tf_static": static, "/ft/wrench": wrench}
+
+
+# Linear interpolation of a joint angle between samples Δt apart errs by ≤ Δt² max|q''| / 8 (the slerp
+# of a rotation about a fixed axis is linear in the angle; q2 is linear in t: exact). A rotation error δ
+# at a joint moves the tool by ≤ δ × (distance to the tool ≤ the sum of the offsets below the joint)
+# and turns the force by ≤ δ |f|.
+D1 = (1 / FAST) ** 2 * 0.3 * np.pi**2 / 8
+D3 = (1 / FAST) ** 2 * 0.3 * (0.6 * np.pi) ** 2 / 8
+P_BOUND = D1 * (0.05 + 0.10 + 0.45 + 0.04 + 0.12 + 0.01) + D3 * (0.04 + 0.12 + 0.01)
+F_BOUND = (D1 + D3) * np.sqrt(3.0**2 + 2.0**2 + 10.0**2)
+
+
+@pytest.mark.parametrize("storage", ["db3", "mcap"])
+def test_tf_chain_gives_tool_pose_and_base_force(tmp_path: Path, storage: str) -> None:
+    bag = write_bag(tmp_path / "bag", storage, tf_topics())
+    d = sr.Demonstration.load(bag)
+    src = d.meta["source"]
+    assert (src["base_frame"], src["tool_frame"], src["wrench_frame_id"]) == (
+        "base_link",
+        "tool0",
+        "ft_sensor_link",
+    )
+    assert src["chain"] == ["base_link", "link1", "link2", "flange", "ft_sensor_link", "tool0"]
+    assert src["pose_topic"] == "/tf" and src["tf_static_topics"] == ["/tf_static"]
+    assert src["tf_edges"]["flange→ft_sensor_link"] == "static"
+    assert src["tf_edges"]["link1→link2"] == "200 samples"
+    assert src["wrench_rotated_to_base"] is True and src["aligned_on"] == "wrench"
+    # Cut to what every stream covers: the 100 Hz edge runs 3 ms … 1.993 s; wrench samples at 0.4 ms + k ms.
+    assert d.t[0] == pytest.approx(0.0034, abs=1e-9) and d.t[-1] == pytest.approx(1.9924, abs=1e-9)
+    assert len(d) == 1990
+    truth = truth_pose("tool0", d.t)
+    p_err = np.linalg.norm(d.p - truth[:, :3, 3], axis=1).max()
+    f_err = np.linalg.norm(d.f - f_base_truth(d.t), axis=1).max()
+    assert p_err <= P_BOUND and f_err <= F_BOUND
+    # the chain matters: the sensor is 12 cm from the tool, and its frame is rotated away from the base's
+    sensor = truth_pose("ft_sensor_link", d.t)
+    assert np.linalg.norm(d.p - sensor[:, :3, 3], axis=1).min() > 0.1
+    assert np.linalg.norm(d.f - np.column_stack([0 * d.t, -2 + d.t, 0 * d.t]), axis=1).min() > 1.0
+
+
+def test_tf_frames_chosen_by_name(tmp_path: Path) -> None:
+    bag = write_bag(tmp_path / "bag", "mcap", tf_topics(duration=1.0))
+    d = load_bag(bag, base_frame="/link1", tool_frame="ft_sensor_link")
+    src = d.meta["source"]
+    assert src["chain"] == ["link1", "link2", "flange", "ft_sensor_link"]
+    # the sensor's pose in link1, and the force in link1's axes
+    h = np.linalg.inv(truth_pose("link1", d.t)) @ truth_pose("ft_sensor_link", d.t)
+    np.testing.assert_allclose(d.p, h[:, :3, 3], atol=P_BOUND)
+    r_l1 = truth_pose("link1", d.t)[:, :3, :3]
+    f_l1 = np.einsum("nji,nj->ni", r_l1, f_base_truth(d.t))
+    np.testing.assert_allclose(d.f, f_l1, atol=F_BOUND)
+    # wrench_frame="tool" says the same thing as the header here
+    d2 = load_bag(bag, base_frame="link1", tool_frame="ft_sensor_link", wrench_frame="tool")
+    np.testing.assert_allclose(d2.f, d.f, atol=1e-12)
+    # a tool above the wrench's frame: the wrench chain goes on past the tool
+    d3 = load_bag(bag, tool_frame="flange")
+    np.testing.assert_allclose(d3.p, truth_pose("flange", d3.t)[:, :3, 3], atol=P_BOUND)
+    np.testing.assert_allclose(d3.f, f_base_truth(d3.t), atol=F_BOUND)
+
+
+def test_tf_or_pose_topic(tmp_path: Path) -> None:
+    topics = tf_topics(duration=0.5)
+    topics["/tool_pose"] = [
+        (ns, pose_msg(ns - TF_LATENCY_NS, "base_link", [1, 2, 3], [0, 0, 0, 1], None))
+        for ns, _ in topics["/tf"]
+    ]
+    bag = write_bag(tmp_path / "bag", "mcap", topics)
+    d = load_bag(bag, wrench_frame="base")  # one PoseStamped topic: it is the pose
+    assert d.meta["source"]["pose_topic"] == "/tool_pose"
+    np.testing.assert_allclose(d.p, np.broadcast_to([1.0, 2.0, 3.0], d.p.shape))
+    for opts in ({"pose_topic": "/tf"}, {"base_frame": "base_link"}):
+        d = load_bag(bag, **opts)
+        assert d.meta["source"]["pose_type"] == "tf2_msgs/msg/TFMessage"
+        np.testing.assert_allclose(d.p, truth_pose("tool0", d.t)[:, :3, 3], atol=P_BOUND)
+
+
+def _one_line_error(match: str, bag: Path, **opts: Any) -> sr.DataError:
+    with pytest.raises(sr.DataError, match=match) as e:
+        load_bag(bag, **opts)
+    assert "\n" not in str(e.value)
+    return e.value
+
+
+def test_tf_two_roots_and_disconnected_frames(tmp_path: Path) -> None:
+    topics = tf_topics(duration=0.5)
+    odom = pose_msg(T0_NS, "map", [1.0, 0.0, 0.0], [0, 0, 0, 1], "odom")
+    topics["/tf_static"].append((T0_NS + 2, tf_msg([odom])))
+    bag = write_bag(tmp_path / "bag", "db3", topics)
+    e = _one_line_error(r"tf tree has 2 roots \(base_link, map\): choose base_frame=", bag)
+    assert e.field == "base_frame"
+    for frame in ("base_link→link1", "flange→ft_sensor_link (static)", "map→odom (static)"):
+        assert frame in str(e)
+    d = load_bag(bag, base_frame="base_link")
+    np.testing.assert_allclose(d.p, truth_pose("tool0", d.t)[:, :3, 3], atol=P_BOUND)
+    _one_line_error(
+        r"frames 'map' and 'tool0' are not connected \(roots 'map' and 'base_link'\)", bag, base_frame="map"
+    )
+
+
+def test_tf_tool_frame_missing_or_ambiguous(tmp_path: Path) -> None:
+    bag = write_bag(tmp_path / "bag", "mcap", tf_topics(duration=0.5))
+    e = _one_line_error(
+        r"tool_frame 'gripper' is not in the tf tree \(tf tree: .*link2→camera_link",
+        bag,
+        tool_frame="gripper",
+    )
+    assert e.field == "tool_frame"
+    bag2 = write_bag(tmp_path / "bag2", "mcap", tf_topics(duration=0.5, wrench_frame="netft"))
+    _one_line_error(r"frame_id 'netft' is not in the tf tree; say which it is with wrench_frame=", bag2)
+    _one_line_error(
+        r"'netft' is not in the tf tree and it has 2 leaves \(camera_link, tool0\)", bag2, wrench_frame="base"
+    )
+    d = load_bag(bag2, wrench_frame="base", tool_frame="tool0")  # taken as it is: not rotated
+    assert d.meta["source"]["wrench_rotated_to_base"] is False
+
+
+def test_tf_inconsistent_or_missing(tmp_path: Path) -> None:
+    topics = tf_topics(duration=0.5)
+    twice = pose_msg(T0_NS, "base_link", [0.0, 0.0, 0.0], [0, 0, 0, 1], "link2")
+    topics["/tf_static"].append((T0_NS + 2, tf_msg([twice])))
+    bag = write_bag(tmp_path / "bag", "mcap", topics)
+    _one_line_error(r"frame 'link2' has two parents, 'link1' \(/tf\) and 'base_link'", bag)
+    # no pose topic and no /tf
+    only = write_bag(tmp_path / "only", "db3", {"/ft/wrench": tf_topics(duration=0.2)["/ft/wrench"]})
+    _one_line_error(r"no PoseStamped or TransformStamped topic and no TFMessage \(/tf\) topic", only)
+    _one_line_error(r"base_frame= needs a tf2_msgs/msg/TFMessage \(/tf\) topic", only, base_frame="base_link")
+    # /tf recorded after the wrench: nothing to align
+    late = tf_topics(duration=0.5)
+    late["/tf"] = [(ns + 10**9, m) for ns, m in tf_topics(duration=0.5)["/tf"]]
+    for _, m in late["/tf"]:
+        for tr in m.transforms:
+            tr.header.stamp.sec += 1
+    bag3 = write_bag(tmp_path / "late", "mcap", late)
+    _one_line_error(
+        r"'/ft/wrench' \(0\.000–0\.499 s\) and '/tf base_link→link1' \(1\.000–1\.500 s\) .*do not overlap",
+        bag3,
+    )

@@ -24,14 +24,27 @@ def add_bag_arguments(parser: argparse.ArgumentParser) -> None:
     """Options choosing topics and frames when the input is a ROS 2 bag."""
     g = parser.add_argument_group("ROS 2 bags")
     g.add_argument("--wrench-topic", metavar="TOPIC", help="WrenchStamped topic (when the bag has several)")
-    g.add_argument("--pose-topic", metavar="TOPIC", help="PoseStamped/TransformStamped topic (when several)")
+    g.add_argument(
+        "--pose-topic",
+        metavar="TOPIC",
+        help="PoseStamped/TransformStamped topic (when several), or /tf: the pose composed along the tf tree",
+    )
     g.add_argument(
         "--wrench-frame",
         choices=("auto", "base", "tool"),
         default="auto",
         help="frame of the wrench (default auto: from its header frame_id)",
     )
-    g.add_argument("--tool-frame", metavar="FRAME", help="the tool's frame name, for a PoseStamped topic")
+    g.add_argument(
+        "--tool-frame",
+        metavar="FRAME",
+        help="the tool's frame: names a PoseStamped's tool, or ends the /tf chain (default: its one leaf)",
+    )
+    g.add_argument(
+        "--base-frame",
+        metavar="FRAME",
+        help="where the /tf chain starts (default: the root of the tf tree); implies the pose from /tf",
+    )
     g.add_argument(
         "--time-source",
         choices=("header", "bag"),
@@ -42,7 +55,7 @@ def add_bag_arguments(parser: argparse.ArgumentParser) -> None:
 
 def bag_options(args: argparse.Namespace) -> dict[str, Any]:
     """The keyword arguments of :func:`segreplay.rosbag.load_bag` set on the command line."""
-    names = ("wrench_topic", "pose_topic", "tool_frame")
+    names = ("wrench_topic", "pose_topic", "tool_frame", "base_frame")
     opts: dict[str, Any] = {n: getattr(args, n) for n in names if getattr(args, n, None) is not None}
     for n, default in (("wrench_frame", "auto"), ("time_source", "header")):
         if getattr(args, n, default) != default:

@@ -172,7 +172,7 @@ class Demonstration:
             The file or bag directory; the format follows from the suffix.
         **bag_options
             For bags only: ``wrench_topic``, ``pose_topic``, ``wrench_frame``,
-            ``tool_frame``, ``align``, ``time_source`` (see
+            ``tool_frame``, ``base_frame``, ``align``, ``time_source`` (see
             :func:`segreplay.rosbag.load_bag`).
 
         Raises

@@ -1,4 +1,4 @@
-"""ROS 2 bags: a WrenchStamped topic and a PoseStamped/TransformStamped topic → Demonstration.
+"""ROS 2 bags: a WrenchStamped topic and a pose (PoseStamped/TransformStamped or /tf) → Demonstration.
 
 Needs the optional ``rosbags`` package (``pip install 'segreplay[ros]'``),
 imported only when a bag is read.
@@ -12,6 +12,8 @@ What is read
   ``geometry_msgs/msg/TransformStamped`` (``transform.translation``,
   ``transform.rotation``: the pose of ``child_frame_id`` in
   ``header.frame_id``). That parent frame is the base frame.
+- Or the pose is composed along the tf tree (``tf2_msgs/msg/TFMessage`` on
+  ``/tf``, static transforms on ``/tf_static``): see *Poses from /tf*.
 - Time is the message header stamp (``time_source="header"``) or the bag's
   receive time (``"bag"``), in seconds from the first message of the two
   topics (the absolute start is kept in ``demo.meta["source"]["t0_ns"]``).
@@ -26,6 +28,46 @@ wrench's own time (spherical interpolation between pose samples):
 ``wrench_frame="base"|"tool"`` says which it is. The force sign is left as
 recorded: see :func:`segreplay.preprocess` (``force_on``) for sensors that
 report the force on the tool.
+
+Poses from /tf
+--------------
+Robot drivers (ros2_control, robot_state_publisher) publish the tool pose
+only as a chain of frames, ``base_link → link1 → … → flange → tool0``,
+several transforms per TFMessage, each edge at its own rate, static edges
+once (latched) on ``/tf_static``. The pose is read from there when
+``pose_topic`` names a TFMessage topic, when ``base_frame`` is given, or
+when the bag has tf and not exactly one PoseStamped/TransformStamped topic.
+With ``pose_topic="/tf"`` the static topic is ``/tf_static`` (``NAME_static``
+for a topic ``NAME``; else every ``…tf_static`` topic).
+
+- Frames. ``base_frame`` and ``tool_frame`` name them; by default the base is
+  the root of the tree (several roots: a DataError), and the tool is the
+  wrench's ``header.frame_id`` when that is a leaf, else the one leaf below
+  it (an F/T sensor frame mounted between flange and tool), else, when the
+  wrench's frame is not in the tree, the tree's one leaf. Anything else (a
+  frame not in the tree, frames in different trees, several candidates, a
+  frame with two parents, a cycle) is a DataError listing the tree's edges.
+- Pose. ``p`` is the tool frame's origin in the base frame, the edges
+  composed from base to tool (up to their common ancestor and down when the
+  base is not above the tool): ``T_base_tool = T_1 T_2 … T_n``. Each dynamic
+  edge is interpolated at the output times (translation linearly, rotation
+  by :func:`slerp`), so the tool path follows the joints, not a straight
+  line between composed samples; static edges are constant (the last one
+  published).
+- Wrench. It may be in the base frame, the tool frame or any frame of the
+  tree (``wrench_frame="base"|"tool"`` overrides ``header.frame_id``; a
+  frame_id not in the tree must be overridden). It is rotated into the base
+  frame with that frame's orientation composed along the tree at the
+  wrench's own times, ``f_base = R_base_frame(t) f``; the torque is not
+  used, so no lever arm enters.
+- Time. Dynamic edges use their header stamps (or the bag's receive time);
+  the output interval is the one the wrench and every dynamic edge on the
+  two chains cover. The pose's sample times (for ``align="pose"``) are the
+  union of the stamps of the dynamic edges from base to tool.
+- ``meta["source"]`` records the tf topics, ``base_frame``, ``tool_frame``,
+  ``wrench_frame_id``, the ``chain`` and ``wrench_chain`` (frame names from
+  the base), each edge used (static or its sample count) and why the frames
+  were chosen (``frames``).
 
 Alignment
 ---------
@@ -50,6 +92,7 @@ from numpy.typing import NDArray
 
 from .demonstration import Demonstration
 from .errors import DataError, SegreplayError
+from .tftree import TfTree, quat_to_matrix, read_tree, slerp
 
 if TYPE_CHECKING:
     from rosbags.typesys.store import Typestore
@@ -61,6 +104,7 @@ WRENCH = "geometry_msgs/msg/WrenchStamped"
 POSE = "geometry_msgs/msg/PoseStamped"
 TRANSFORM = "geometry_msgs/msg/TransformStamped"
 POSE_TYPES = (POSE, TRANSFORM)
+TF = "tf2_msgs/msg/TFMessage"
 
 Array = NDArray[np.float64]
 
@@ -169,7 +213,8 @@ def _pick(
 ) -> BagTopic:
     """The one topic of ``types`` (or the one named ``name``), else a DataError listing candidates."""
     candidates = [t for t in topics if t.msgtype in types]
-    listing = ", ".join(f"{t.name} ({t.msgtype.split('/')[-1]}, {t.count})" for t in candidates) or "none"
+    listed = [t for t in topics if t.msgtype in types or (what == "pose" and t.msgtype == TF)]
+    listing = ", ".join(f"{t.name} ({t.msgtype.split('/')[-1]}, {t.count})" for t in listed) or "none"
     arg = "wrench_topic" if what == "wrench" else "pose_topic"
     if name is not None:
         named = [t for t in candidates if t.name == name]
@@ -181,8 +226,10 @@ def _pick(
     elif len(candidates) == 1:
         chosen = candidates[0]
     elif not candidates:
-        kinds = " or ".join(x.split("/")[-1] for x in types)
-        raise DataError(f"{path}: no {kinds} topic in the bag (topics: {_all(topics)})", arg)
+        kinds = " or ".join(x.split("/")[-1] for x in types) + " topic"
+        if what == "pose":
+            kinds += " and no TFMessage (/tf) topic"
+        raise DataError(f"{path}: no {kinds} in the bag (topics: {_all(topics)})", arg)
     else:
         raise DataError(f"{path}: several {what} topics, choose one with {arg}=...: {listing}", arg)
     if chosen.count == 0:
@@ -251,47 +298,6 @@ def _read_stream(bag: _Bag, topic: BagTopic, time_source: str) -> _Stream:
     return _Stream(ns[keep], data[keep], frames, children, int((~keep).sum()))
 
 
-def quat_to_matrix(q: Array) -> Array:
-    """Rotation matrices ``(N, 3, 3)`` of quaternions ``(N, 4)`` ordered ``x, y, z, w`` (normalised here)."""
-    q = np.asarray(q, dtype=np.float64)
-    norm = np.linalg.norm(q, axis=-1, keepdims=True)
-    if (norm < 1e-9).any():
-        i = int(np.argmax(norm[..., 0] < 1e-9))
-        raise DataError(f"orientation: zero quaternion at sample {i}", "orientation", i)
-    x, y, z, w = np.moveaxis(q / norm, -1, 0)
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        -2,
-    )
-
-
-def slerp(t: Array, q: Array, tq: Array) -> Array:
-    """Quaternions ``q (N, 4)`` (``x, y, z, w``) at times ``t`` interpolated spherically at ``tq``.
-
-    Outside ``[t[0], t[-1]]`` the end orientations are held.
-    """
-    q = q / np.linalg.norm(q, axis=1, keepdims=True)
-    if len(t) == 1:
-        return np.repeat(q, len(tq), axis=0)
-    i = np.clip(np.searchsorted(t, tq, side="right") - 1, 0, len(t) - 2)
-    u = np.clip((tq - t[i]) / (t[i + 1] - t[i]), 0.0, 1.0)[:, None]
-    q0, q1 = q[i], q[i + 1]
-    dot = np.sum(q0 * q1, axis=1, keepdims=True)
-    q1 = np.where(dot < 0, -q1, q1)  # the shorter arc
-    dot = np.abs(dot).clip(max=1.0)
-    theta = np.arccos(dot)
-    small = theta < 1e-6
-    sin = np.where(small, 1.0, np.sin(theta))
-    w0 = np.where(small, 1 - u, np.sin((1 - u) * theta) / sin)
-    w1 = np.where(small, u, np.sin(u * theta) / sin)
-    out = w0 * q0 + w1 * q1
-    return np.asarray(out / np.linalg.norm(out, axis=1, keepdims=True), dtype=np.float64)
-
-
 def _wrench_in_tool(
     wrench: _Stream, pose: _Stream, pose_type: str, wrench_frame: str, tool_frame: str | None, path: Path
 ) -> tuple[bool, str]:
@@ -321,6 +327,146 @@ def _wrench_in_tool(
     )
 
 
+def _tf_topics(
+    bag: _Bag, topics: list[BagTopic], pose_topic: str | None
+) -> tuple[BagTopic | None, list[BagTopic]]:
+    """The dynamic TFMessage topic (None: a static tree) and the static ones that go with it."""
+    tf = [t for t in topics if t.msgtype == TF]
+    static = [t for t in tf if t.name.endswith("tf_static")]
+    dynamic = [t for t in tf if t not in static]
+    if pose_topic is not None:
+        named = next(t for t in tf if t.name == pose_topic)
+        if named in static:
+            return None, [named]
+        dyn: BagTopic | None = named
+    elif len(dynamic) > 1:
+        listing = ", ".join(f"{t.name} ({t.count})" for t in dynamic)
+        raise DataError(
+            f"{bag.path}: several tf topics, choose one with pose_topic=...: {listing}", "pose_topic"
+        )
+    else:
+        dyn = dynamic[0] if dynamic else None
+    if dyn is not None:
+        pair = [t for t in static if t.name == dyn.name + "_static"]
+        static = pair or static
+    return dyn, static
+
+
+def _read_tf(bag: _Bag, dyn: BagTopic | None, static: list[BagTopic], time_source: str) -> TfTree:
+    def messages() -> Iterator[tuple[str, bool, int, int, Any]]:
+        for topic, is_static in [*([(dyn, False)] if dyn else []), *((s, True) for s in static)]:
+            for k, (bag_ns, msg) in enumerate(bag.messages(topic.name)):
+                yield topic.name, is_static, k, bag_ns, msg
+
+    return read_tree(messages(), time_source, str(bag.path))
+
+
+def _use_tf(topics: list[BagTopic], pose_topic: str | None, base_frame: str | None, path: Path) -> bool:
+    """Whether the pose comes from /tf: asked for (``pose_topic`` names a TFMessage topic, or
+    ``base_frame`` is given), or the bag has tf and no single pose topic."""
+    tf = [t for t in topics if t.msgtype == TF]
+    if pose_topic is not None:
+        return any(t.name == pose_topic for t in tf)
+    if base_frame is not None:
+        if not tf:
+            raise DataError(
+                f"{path}: base_frame= needs a {TF} (/tf) topic; the bag has none (topics: {_all(topics)})",
+                "base_frame",
+            )
+        return True
+    return bool(tf) and sum(t.msgtype in POSE_TYPES for t in topics) != 1
+
+
+def _span(name: str, t: Array) -> str:
+    return f"{name!r} ({t[0]:.3f}–{t[-1]:.3f} s)"
+
+
+def _align(
+    source: Path, tw: Array, tp: Array, spans: list[tuple[str, Array]], align: str
+) -> tuple[Array, str]:
+    """The output times: the wrench's or the pose's samples inside the interval every stream covers."""
+    lo, hi = max(t[0] for _, t in spans), min(t[-1] for _, t in spans)
+    if hi <= lo:
+        raise DataError(
+            f"{source}: {' and '.join(_span(n, t) for n, t in spans)} do not overlap in time", "t"
+        )
+    on = align if align != "auto" else ("wrench" if len(tw) >= len(tp) else "pose")
+    if on == "pose" and len(tp) == 0:
+        raise DataError(f"{source}: align='pose': the tf chain to the tool is static (no samples)", "align")
+    grid = tw if on == "wrench" else tp
+    grid = grid[(grid >= lo) & (grid <= hi)]
+    if len(grid) < 2:
+        raise DataError(f"{source}: fewer than 2 samples where both streams overlap", "t")
+    return grid, on
+
+
+def _wrench_frame_id(wrench: _Stream, path: Path) -> str:
+    if len(wrench.frames) != 1:
+        raise DataError(f"{path}: the wrench frame_id changes ({sorted(wrench.frames)})", "wrench_frame")
+    return next(iter(wrench.frames))
+
+
+def _from_tf(
+    bag: _Bag,
+    topics: list[BagTopic],
+    wt: BagTopic,
+    wrench: _Stream,
+    pose_topic: str | None,
+    frames: tuple[str | None, str | None, str],
+    align: str,
+    time_source: str,
+) -> Demonstration:
+    """The demonstration with the tool pose composed along the tf chain (see the module notes)."""
+    source = bag.path
+    dyn, static = _tf_topics(bag, topics, pose_topic)
+    tree = _read_tf(bag, dyn, static, time_source)
+    base_frame, tool_frame, wrench_frame = frames
+    choice = tree.choose(base_frame, tool_frame, _wrench_frame_id(wrench, source), wrench_frame)
+    chain, tool_edges = tree.path(choice.base, choice.tool)
+    wchain, wrench_edges = tree.path(choice.base, choice.wrench)
+    moving = {e.child: e for e in (*tool_edges, *wrench_edges) if not e.static}
+    t0 = int(min([wrench.ns[0], *(e.ns[0] for e in moving.values())]))
+    tw = ((wrench.ns - t0) * 1e-9).astype(np.float64)
+    tool_ns = [e.ns for e in tool_edges if not e.static]
+    tp = np.asarray((np.unique(np.concatenate(tool_ns)) - t0) * 1e-9 if tool_ns else [], dtype=np.float64)
+    spans = [(wt.name, tw)] + [
+        (f"{e.topic} {e.label()}", ((e.ns - t0) * 1e-9).astype(np.float64)) for e in moving.values()
+    ]
+    rotate = choice.wrench != choice.base
+    f_w = wrench.data
+    if rotate:
+        f_w = np.einsum("nij,nj->ni", tree.pose(choice.base, choice.wrench, tw, t0)[0], f_w)
+    grid, on = _align(source, tw, tp, spans, align)
+    p = tree.pose(choice.base, choice.tool, grid, t0)[1]
+    f = np.column_stack([np.interp(grid, tw, f_w[:, k]) for k in range(3)])
+    edges = [*tool_edges, *(e for e in wrench_edges if e not in tool_edges)]
+    meta = {
+        "source": {
+            "format": "rosbag2",
+            "path": str(source),
+            "wrench_topic": wt.name,
+            "pose_topic": dyn.name if dyn else None,
+            "pose_type": TF,
+            "tf_static_topics": [t.name for t in static],
+            "time_source": time_source,
+            "t0_ns": t0,
+            "aligned_on": on,
+            "base_frame": choice.base,
+            "tool_frame": choice.tool,
+            "wrench_frame_id": choice.wrench,
+            "chain": chain,
+            "wrench_chain": wchain,
+            "tf_edges": {e.label(): "static" if e.static else f"{len(e.ns)} samples" for e in edges},
+            "wrench_rotated_to_base": rotate,
+            "frames": "; ".join(choice.notes),
+            "wrench_samples": len(tw),
+            "pose_samples": len(tp),
+            "duplicate_stamps_dropped": wrench.dropped + sum(e.dropped for e in moving.values()),
+        }
+    }
+    return Demonstration(t=grid, p=p, f=f, meta=meta)
+
+
 def load_bag(
     path: str | os.PathLike[str],
     *,
@@ -328,6 +474,7 @@ def load_bag(
     pose_topic: str | None = None,
     wrench_frame: Literal["auto", "base", "tool"] = "auto",
     tool_frame: str | None = None,
+    base_frame: str | None = None,
     align: Literal["auto", "wrench", "pose"] = "auto",
     time_source: Literal["header", "bag"] = "header",
 ) -> Demonstration:
@@ -337,13 +484,21 @@ def load_bag(
     ----------
     path : path
         The bag directory (with ``metadata.yaml``) or one storage file.
-    wrench_topic, pose_topic : str, optional
-        Topic names; needed only when the bag has several candidates.
+    wrench_topic : str, optional
+        The WrenchStamped topic; needed only when the bag has several.
+    pose_topic : str, optional
+        The PoseStamped/TransformStamped topic, or a ``tf2_msgs/msg/TFMessage``
+        topic (``"/tf"``) to compose the pose along the tf tree; needed only
+        when the bag has several candidates.
     wrench_frame : {"auto", "base", "tool"}
         The wrench's frame. ``"auto"`` decides from ``header.frame_id`` (see
         the module notes) and refuses to guess.
     tool_frame : str, optional
-        The tool's frame name, for a PoseStamped (which does not name it).
+        The tool's frame name: for a PoseStamped (which does not name it), or
+        the end of the tf chain (default: chosen when unambiguous).
+    base_frame : str, optional
+        The start of the tf chain (default: the root of the tf tree); giving
+        it reads the pose from /tf.
     align : {"auto", "wrench", "pose"}
         Whose timestamps the samples take (``"auto"``: the denser stream).
     time_source : {"header", "bag"}
@@ -353,15 +508,16 @@ def load_bag(
     -------
     Demonstration
         ``t`` (s from the first message), ``p`` (m), ``f`` (N, base frame, sign
-        as recorded); ``meta["source"]`` records topics, frames, rotation and
-        alignment.
+        as recorded); ``meta["source"]`` records topics, frames (for /tf: the
+        base and tool frames, the chain and its edges), rotation and alignment.
 
     Raises
     ------
     DataError
         Not a bag, truncated or unreadable storage, an empty bag, a missing or
         ambiguous topic (the message lists candidates), an unknown wrench
-        frame, or streams that do not overlap in time.
+        frame, an ambiguous, disconnected or inconsistent tf tree (the message
+        lists its edges), or streams that do not overlap in time.
     SegreplayError
         ``rosbags`` is not installed (``pip install 'segreplay[ros]'``).
     OSError
@@ -381,6 +537,14 @@ def load_bag(
         if not topics or all(t.count == 0 for t in topics):
             raise DataError(f"{source}: empty bag (no messages)", "path")
         wt = _pick(topics, (WRENCH,), wrench_topic, "wrench", source)
+        if _use_tf(topics, pose_topic, base_frame, source):
+            wrench = _read_stream(bag, wt, time_source)
+            frames = (
+                _frame(base_frame) if base_frame else None,
+                _frame(tool_frame) if tool_frame else None,
+                wrench_frame,
+            )
+            return _from_tf(bag, topics, wt, wrench, pose_topic, frames, align, time_source)
         pt = _pick(topics, POSE_TYPES, pose_topic, "pose", source)
         wrench = _read_stream(bag, wt, time_source)
         pose = _read_stream(bag, pt, time_source)
@@ -395,19 +559,7 @@ def load_bag(
     if rotate:
         r = quat_to_matrix(slerp(tp, pose.data[:, 3:], tw))
         f_w = np.einsum("nij,nj->ni", r, f_w)
-
-    lo, hi = max(tw[0], tp[0]), min(tw[-1], tp[-1])
-    if hi <= lo:
-        raise DataError(
-            f"{source}: {wt.name!r} ({tw[0]:.3f}–{tw[-1]:.3f} s) and "
-            f"{pt.name!r} ({tp[0]:.3f}–{tp[-1]:.3f} s) do not overlap in time",
-            "t",
-        )
-    on = align if align != "auto" else ("wrench" if len(tw) >= len(tp) else "pose")
-    grid = tw if on == "wrench" else tp
-    grid = grid[(grid >= lo) & (grid <= hi)]
-    if len(grid) < 2:
-        raise DataError(f"{source}: fewer than 2 samples where both streams overlap", "t")
+    grid, on = _align(source, tw, tp, [(wt.name, tw), (pt.name, tp)], align)
     p = np.column_stack([np.interp(grid, tp, pose.data[:, k]) for k in range(3)])
     f = np.column_stack([np.interp(grid, tw, f_w[:, k]) for k in range(3)])
     meta = {
