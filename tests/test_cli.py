@@ -196,3 +196,42 @@ def test_error_line_is_one_line() -> None:
     assert cli.error_line(FileNotFoundError(2, "No such file or directory", "x.csv")) == (
         "x.csv: No such file or directory"
     )
+
+
+def test_analyze_tf_bag(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`segreplay analyze BAG` on a bag whose pose is only on /tf (+ /tf_static), the wrench in an F/T
+    sensor frame: the chain is composed, the contact found where the tool meets a table; a bag
+    directory is hashed into program.source (it used to fail with 'Is a directory')."""
+    pytest.importorskip("rosbags")
+    from test_rosbag import tf_topics, truth_pose, write_bag
+
+    k, z0 = 3000.0, 0.93
+
+    def table(p: np.ndarray) -> np.ndarray:
+        return np.column_stack([0 * p[:, 0], 0 * p[:, 0], -k * np.clip(z0 - p[:, 2], 0.0, None)])
+
+    bag = write_bag(tmp_path / "bag", "mcap", tf_topics(duration=3.0, force=table))
+    t = np.arange(3000) * 1e-3
+    onset = t[np.argmax(truth_pose("tool0", t)[:, 2, 3] < z0)]
+    code, out, _ = run(capsys, "-q", "inspect", "--json", str(bag))
+    src = json.loads(out)["source"]
+    assert code == 0 and (src["base_frame"], src["tool_frame"]) == ("base_link", "tool0")
+    program = tmp_path / "program.json"
+    code, out, err = run(capsys, "-q", "analyze", str(bag), "-o", str(program))
+    assert code == 0, err
+    p = sr.TaskProgram.load(program)
+    assert [s.kind for s in p.segments] == ["free", "contact"]
+    assert p.segments[1].t_start == pytest.approx(onset, abs=0.01)
+    assert p.source.path == str(bag) and len(p.source.sha256 or "") == 64
+    # frames by name on the command line, and their errors
+    code, out, _ = run(
+        capsys, "inspect", "--json", "--base-frame", "link1", "--tool-frame", "flange", str(bag)
+    )
+    assert code == 0 and json.loads(out)["source"]["chain"] == ["link1", "link2", "flange"]
+    code, _, err = run(
+        capsys, "-q", "analyze", str(bag), "--tool-frame", "gripper", "-o", str(tmp_path / "x.json")
+    )
+    assert code == 1 and not (tmp_path / "x.json").exists()
+    assert_one_error_line(err, "tool_frame 'gripper' is not in the tf tree", "ft_sensor_link→tool0")
+    code, out, _ = run(capsys, "analyze", "--help")
+    assert code == 0 and "--base-frame" in out and "/tf" in out

@@ -5,7 +5,7 @@ errors for empty, ambiguous, truncated and mislabelled bags."""
 from __future__ import annotations
 
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -376,10 +376,13 @@ def tf_msg(transforms: list[Any]) -> Any:
 
 
 def tf_topics(
-    duration: float = 2.0, wrench_frame: str = "ft_sensor_link"
+    duration: float = 2.0,
+    wrench_frame: str = "ft_sensor_link",
+    force: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> dict[str, list[tuple[int, Any]]]:
     """/tf (250 Hz: link1 + flange in one message; 100 Hz: link2), /tf_static (two latched messages),
-    and a 1 kHz wrench in ``wrench_frame`` (= Rᵀ f_base for the sensor frame's R)."""
+    and a 1 kHz wrench in ``wrench_frame`` (= Rᵀ f_base for the sensor frame's R); f_base is
+    :func:`f_base_truth` of t, or ``force`` of the tool's true position."""
     tf: list[tuple[int, Any]] = []
     for k in range(round(duration * FAST) + 1):
         t, ns = k / FAST, T0_NS + round(k / FAST * 1e9)
@@ -394,7 +397,8 @@ def tf_topics(
     ]
     tw = 4e-4 + np.arange(round(duration * 1000)) * 1e-3
     r = truth_pose("ft_sensor_link", tw)[:, :3, :3]
-    f_sensor = np.einsum("nji,nj->ni", r, f_base_truth(tw))  # Rᵀ f
+    f_base = f_base_truth(tw) if force is None else force(truth_pose("tool0", tw)[:, :3, 3])
+    f_sensor = np.einsum("nji,nj->ni", r, f_base)  # Rᵀ f
     wrench = [
         (T0_NS + round(t * 1e9) + TF_LATENCY_NS, wrench_msg(T0_NS + round(t * 1e9), wrench_frame, f))
         for t, f in zip(tw, f_sensor, strict=True)

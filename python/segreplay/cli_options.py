@@ -38,7 +38,10 @@ def add_bag_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--tool-frame",
         metavar="FRAME",
-        help="the tool's frame: names a PoseStamped's tool, or ends the /tf chain (default: its one leaf)",
+        help=(
+            "the tool's frame: a PoseStamped's tool, or the end of the /tf chain (default: the wrench's "
+            "frame if a leaf of the tree, else the one leaf below it, else the tree's one leaf)"
+        ),
     )
     g.add_argument(
         "--base-frame",

@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import os
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Literal, overload
 
 import numpy as np
@@ -60,10 +61,16 @@ class SegmentationAnalysis:
 
 
 def _sha256(path: str | os.PathLike[str]) -> str:
+    """The SHA-256 of a file, or of a directory's files (a ROS 2 bag): names and contents in name order."""
+    root = Path(path)
+    files = sorted(f for f in root.rglob("*") if f.is_file()) if root.is_dir() else [root]
     h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
+    for f in files:
+        if f != root:
+            h.update(f.relative_to(root).as_posix().encode() + b"\0")
+        with open(f, "rb") as fh:
+            for block in iter(lambda: fh.read(1 << 20), b""):
+                h.update(block)
     return h.hexdigest()
 
 
@@ -163,7 +170,8 @@ def segment(
     path_rate : float
         Rate of the stored paths and force profiles, Hz.
     source : path, optional
-        The demonstration file: its SHA-256 and path go into ``program.source``.
+        The demonstration file (or bag directory: its files' names and contents
+        in name order): its SHA-256 and path go into ``program.source``.
     return_analysis : bool
         Also return the per-sample :class:`SegmentationAnalysis`.
 
