@@ -22,7 +22,7 @@ import pytest
 import segreplay as sr
 from segreplay.scoring import segmentation_scores
 
-SEEDS = {"wipe": range(10), "tilted": range(4), "wall": range(4), "edge": range(4)}
+SEEDS = {"wipe": range(10), "tilted": range(10), "wall": range(10), "edge": range(10)}
 
 # Known gaps, measured on this teacher (strict: an unexpected pass fails, so
 # the list must shrink as the segmentation improves). None left since the
