@@ -154,6 +154,50 @@ pub fn rolling_wls_into(
     run(phi, y, n, k, m, weights, cfg, theta_out, Kernel::Auto)
 }
 
+/// One pass over φ (`n ≥ 1` rows of `k`): whether an entry is non-finite,
+/// and which columns vary (for the intercept). The impedance models' `k`
+/// get compile-time rows, so the pass vectorises across the columns.
+fn scan_phi(phi: &[f64], k: usize) -> (bool, [bool; MAX_K]) {
+    match k {
+        4 => scan_rows::<4>(phi),
+        7 => scan_rows::<7>(phi),
+        10 => scan_rows::<10>(phi),
+        _ => {
+            let (mut bad, mut varies) = (false, [false; MAX_K]);
+            for row in phi.chunks_exact(k) {
+                for ((v, &x), &x0) in varies.iter_mut().zip(row).zip(phi) {
+                    bad |= x.to_bits() & EXP == EXP;
+                    *v |= x != x0;
+                }
+            }
+            (bad, varies)
+        }
+    }
+}
+
+/// All exponent bits: ±∞ or NaN.
+const EXP: u64 = 0x7ff << 52;
+
+fn scan_rows<const K: usize>(phi: &[f64]) -> (bool, [bool; MAX_K]) {
+    let first = phi.first_chunk::<K>().copied().unwrap_or([0.0; K]).map(f64::to_bits);
+    let (mut inf, mut diff) = ([0u64; K], [0u64; K]);
+    // (`chunks_exact(K)` always yields `[f64; K]`s.)
+    for row in phi.chunks_exact(K).filter_map(|r| <&[f64; K]>::try_from(r).ok()) {
+        for c in 0..K {
+            let b = row[c].to_bits();
+            inf[c] |= u64::from(b & EXP == EXP);
+            // Bitwise: for the first value κ ≠ 0 (an intercept candidate)
+            // equal bits ⇔ equal values.
+            diff[c] |= b ^ first[c];
+        }
+    }
+    let mut varies = [false; MAX_K];
+    for c in 0..K {
+        varies[c] = diff[c] != 0;
+    }
+    (inf.iter().any(|&x| x != 0), varies)
+}
+
 fn expect_len(field: &str, len: usize, dims: &[usize], names: &str) -> Result<()> {
     let want = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
     let shape = dims.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(",");
@@ -245,15 +289,7 @@ fn run(
             format!("must be in (0, 1), got {}", cfg.rank_rtol),
         ));
     }
-    // One pass over φ: finiteness, and the columns that vary (for the intercept).
-    const EXP: u64 = 0x7ff << 52; // all exponent bits: ±∞ or NaN
-    let (mut bad, mut varies) = (false, [false; MAX_K]);
-    for row in phi.chunks_exact(k) {
-        for ((v, &x), &x0) in varies.iter_mut().zip(row).zip(phi) {
-            bad |= x.to_bits() & EXP == EXP;
-            *v |= x != x0;
-        }
-    }
+    let (bad, varies) = scan_phi(phi, k);
     if bad {
         check_finite("phi", phi, k)?;
     }

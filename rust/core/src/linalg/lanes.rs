@@ -8,6 +8,7 @@
 //! `#[target_feature(enable = "avx2,fma")]` (see [`dispatch`]); elsewhere it
 //! becomes two SSE2 operations. No `unsafe` intrinsics are needed.
 
+use std::mem::MaybeUninit;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 
 /// A number, or a fixed group of numbers processed in lock step.
@@ -36,6 +37,28 @@ pub trait Lane:
     fn load(src: &[f64]) -> Self;
     /// Stores the lanes to `dst[..LANES]` (contiguous).
     fn store(self, dst: &mut [f64]);
+    /// Stores the lanes to possibly-uninitialised `dst[..LANES]`.
+    #[inline(always)]
+    fn store_uninit(self, dst: &mut [MaybeUninit<f64>]) {
+        for (i, d) in dst[..Self::LANES].iter_mut().enumerate() {
+            d.write(self.get(i));
+        }
+    }
+    /// For a 4-lane type, the 4×4 transpose: lane `j` of result `l` is lane
+    /// `l` of `c[j]` (rows of lane-interleaved columns). Other lane counts
+    /// return `c` unchanged: callers use it only when `LANES == 4`.
+    #[inline(always)]
+    fn transpose4(c: [Self; 4]) -> [Self; 4] {
+        let mut r = c;
+        if Self::LANES == 4 {
+            for (l, rl) in r.iter_mut().enumerate() {
+                for (j, cj) in c.iter().enumerate() {
+                    rl.set(j, cj.get(l));
+                }
+            }
+        }
+        r
+    }
     /// `self * a + b` (fused where the lane type says so).
     fn mul_add(self, a: Self, b: Self) -> Self;
     /// Square root.

@@ -16,6 +16,7 @@
 #![cfg(target_arch = "x86_64")]
 
 use std::arch::x86_64::*;
+use std::mem::MaybeUninit;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 
 use super::lanes::Lane;
@@ -110,6 +111,29 @@ impl Lane for Avx2x4 {
         let dst = &mut dst[..4];
         // SAFETY: `dst` holds 4 values (checked above); unaligned store.
         unsafe { _mm256_storeu_pd(dst.as_mut_ptr(), self.0) }
+    }
+    #[inline(always)]
+    fn store_uninit(self, dst: &mut [MaybeUninit<f64>]) {
+        let dst = &mut dst[..4];
+        // SAFETY: `dst` holds 4 values (checked above), `MaybeUninit<f64>`
+        // has the layout of `f64`; unaligned store.
+        unsafe { _mm256_storeu_pd(dst.as_mut_ptr().cast::<f64>(), self.0) }
+    }
+    #[inline(always)]
+    fn transpose4(c: [Self; 4]) -> [Self; 4] {
+        // SAFETY: see the module documentation (AVX2 checked by dispatch).
+        unsafe {
+            let t0 = _mm256_unpacklo_pd(c[0].0, c[1].0); // c0[0] c1[0] c0[2] c1[2]
+            let t1 = _mm256_unpackhi_pd(c[0].0, c[1].0); // c0[1] c1[1] c0[3] c1[3]
+            let t2 = _mm256_unpacklo_pd(c[2].0, c[3].0);
+            let t3 = _mm256_unpackhi_pd(c[2].0, c[3].0);
+            [
+                Avx2x4(_mm256_permute2f128_pd(t0, t2, 0x20)),
+                Avx2x4(_mm256_permute2f128_pd(t1, t3, 0x20)),
+                Avx2x4(_mm256_permute2f128_pd(t0, t2, 0x31)),
+                Avx2x4(_mm256_permute2f128_pd(t1, t3, 0x31)),
+            ]
+        }
     }
     #[inline(always)]
     fn mul_add(self, a: Self, b: Self) -> Self {

@@ -505,8 +505,21 @@ fn solve<L: Lane>(p: &Problem, k: usize, m: usize, t: usize, st: &mut Sums<L>, o
     for (row, o) in rows.iter_mut().zip(out.iter_mut()).take(L::LANES) {
         *row = &mut o.theta[t * km..][..km];
     }
+    // Four columns at a time by a 4×4 transpose (one store per lane), the
+    // rest lane by lane.
+    let mut c0 = 0;
+    if L::LANES == 4 {
+        while c0 + 4 <= km {
+            let z = &st.z[c0..c0 + 4];
+            let r = L::transpose4([z[0], z[1], z[2], z[3]]);
+            for (row, v) in rows.iter_mut().zip(r) {
+                v.store_uninit(&mut row[c0..c0 + 4]);
+            }
+            c0 += 4;
+        }
+    }
     let mut buf = [0.0; MAX_LANES];
-    for (c, z) in st.z[..km].iter().enumerate() {
+    for (c, z) in st.z[..km].iter().enumerate().skip(c0) {
         z.store(&mut buf);
         for (row, &x) in rows.iter_mut().zip(&buf).take(L::LANES) {
             row[c].write(x);
