@@ -367,3 +367,15 @@ def test_force_bias_is_estimated_and_reported() -> None:
     assert np.allclose(prog.analysis.force_bias, (0.4, -0.3, 0.5), atol=0.01)
     given_bias = sr.segment(demo, force_bias=(0.4, -0.3, 0.5))
     assert given_bias.analysis.force_bias == (0.4, -0.3, 0.5)
+
+
+def test_a_recording_without_force_is_one_free_segment() -> None:
+    """A force channel that is exactly zero (no sensor signal) has no noise and no scale to set the
+    automatic thresholds from: the analysis finds no contact (it used to refuse its own f_off = f_on = 0)."""
+    n = 2000
+    t = np.arange(n) / 1000.0
+    p = 0.3 + np.cumsum(np.random.default_rng(0).standard_normal((n, 3)) * 1e-4, axis=0)
+    program = sr.segment(sr.Demonstration(t=t, p=p, f=np.zeros((n, 3))))
+    assert [s.kind for s in program.segments] == ["free"]
+    assert 0.0 < program.analysis.f_off < program.analysis.f_on
+    assert TaskProgram.from_dict(program.to_dict()) == program

@@ -74,7 +74,10 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
     // 2. Contact from the force.
     let dwell_n = ((cfg.dwell / dt).round() as usize).max(2);
     let thresholds = |noise: f64, scale: f64| {
-        let on = cfg.f_on.unwrap_or_else(|| (10.0 * noise).max(0.1 * scale));
+        // A force that is exactly zero (a recording without a sensor signal)
+        // has no noise and no scale: a nanonewton floor keeps the automatic
+        // f_on > f_off and finds no contact there.
+        let on = cfg.f_on.unwrap_or_else(|| (10.0 * noise).max(0.1 * scale).max(1e-9));
         (on, cfg.f_off.unwrap_or(0.5 * on))
     };
     let mut stats = force_stats(&f3, &quiet_samples(&f3));
