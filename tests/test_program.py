@@ -379,3 +379,23 @@ def test_a_recording_without_force_is_one_free_segment() -> None:
     assert [s.kind for s in program.segments] == ["free"]
     assert 0.0 < program.analysis.f_off < program.analysis.f_on
     assert TaskProgram.from_dict(program.to_dict()) == program
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_press_without_strokes(seed: int) -> None:
+    """Press, hold with a sideways wobble, lift (no wiping strokes): the wobble slides, but the tool
+    moves into the surface mostly while it sticks, so the pooled fit over the sliding samples does not
+    see the normal; it falls back to all samples. The normal within 2°, one contact, and the replay
+    presses without losing contact. (Measured: normal 0.13–1.45°; the stiffness along it is 0–35 %
+    off, not asserted.)"""
+    from segreplay.scoring import segmentation_scores
+
+    demo = synthetic_contact_task(seed=seed, strokes=0)
+    program = sr.segment(demo)
+    s = segmentation_scores(program, demo.truth)
+    assert [seg.kind for seg in program.segments].count("contact") == s["contacts_true"] == 1
+    assert s["normal_error_deg"] <= 2.0, s
+    assert s["boundary_error_max_s"] <= 0.020, s
+    m = sr.evaluate(sr.replay(program), program)
+    assert m["completed"] and m["contact_losses"] == 0, m
+    assert m["force_rms_error_rel"] <= 0.10, m

@@ -18,6 +18,13 @@
 //! along the force) are left out. Without sliding (a press) all samples are
 //! used and each constrained direction must carry push
 //! ([`surface_count`](super::constraints::surface_count)'s test).
+//!
+//! The fit uses only the directions these samples moved in (by more than
+//! `snr` position-noise levels), not those the whole recording excited: a
+//! press with a sideways wobble moves along x only during the approach, and
+//! fitting x on noise tilts K. When the sliding samples did not move along
+//! the push (the tool sinks in while it sticks, and slides only in the
+//! wobble), the fit falls back to all samples with the push test.
 
 use super::constraints::Constraint;
 use crate::linalg::svd3;
@@ -89,7 +96,12 @@ fn projector(e: &[[f64; 3]]) -> M3 {
 
 /// The samples of `a..=b` (less the margin) that enter the fit, each with
 /// its force `g` (bias removed; friction removed when sliding).
-fn samples(r: &Recording, (a, b): (usize, usize), s: &PoolSettings) -> (Vec<usize>, Vec<[f64; 3]>, bool) {
+fn samples(
+    r: &Recording,
+    (a, b): (usize, usize),
+    s: &PoolSettings,
+    allow_sliding: bool,
+) -> (Vec<usize>, Vec<[f64; 3]>, bool) {
     let (lo, hi) = if b >= a + 2 * s.margin + 4 * s.correlation {
         (a + s.margin, b - s.margin)
     } else {
@@ -110,7 +122,7 @@ fn samples(r: &Recording, (a, b): (usize, usize), s: &PoolSettings) -> (Vec<usiz
             sp >= slide_min && gn > 0.0 && dot(&r.v[i], &gi).abs() <= 0.5 * sp * gn
         })
         .collect();
-    if sliding.len() >= 4 * s.correlation.max(1) {
+    if allow_sliding && sliding.len() >= 4 * s.correlation.max(1) {
         let forces = sliding
             .iter()
             .map(|&i| {
@@ -128,13 +140,48 @@ fn samples(r: &Recording, (a, b): (usize, usize), s: &PoolSettings) -> (Vec<usiz
     }
 }
 
+/// The principal directions of the samples' position covariance `cpp` whose
+/// RMS excursion exceeds `snr` times the position noise along them (and
+/// 1e-4 of the largest), largest first.
+fn local_excitation(cpp: &M3, noise: &dyn Fn(&[f64; 3]) -> f64, snr: f64) -> Vec<[f64; 3]> {
+    let d = svd3(cpp); // symmetric PSD: V = U, σ = eigenvalues
+    let top = d.s[0].max(0.0).sqrt();
+    (0..3)
+        .map(|j| d.vt[j])
+        .zip(d.s)
+        .filter(|(dir, s)| {
+            let rms = s.max(0.0).sqrt();
+            rms > snr * noise(dir) && rms > 1e-4 * top
+        })
+        .map(|(dir, _)| dir)
+        .collect()
+}
+
 /// The constraint of the span `a..=b` from one fit over it (module docs).
 /// `None` when too few samples or no excited direction.
 pub fn pooled_constraint(r: &Recording, span: (usize, usize), s: &PoolSettings) -> Option<Pooled> {
-    let (idx, g, sliding) = samples(r, span, s);
+    let fit = pooled_fit(r, span, s, true);
+    // A press with a wobble: the sliding samples may not move along the
+    // push (the tool moves into the surface while it sticks); then all
+    // samples, with the push test (friction is not removed).
+    if fit.as_ref().is_some_and(|x| x.sliding && !x.push_excited) {
+        return pooled_fit(r, span, s, false).map(|x| x.pooled);
+    }
+    fit.map(|x| x.pooled)
+}
+
+/// A pooled fit and how it was made.
+struct Fit {
+    pooled: Pooled,
+    sliding: bool,
+    /// The samples moved along the mean push by more than the noise allows.
+    push_excited: bool,
+}
+
+fn pooled_fit(r: &Recording, span: (usize, usize), s: &PoolSettings, allow_sliding: bool) -> Option<Fit> {
+    let (idx, g, sliding) = samples(r, span, s, allow_sliding);
     let n = idx.len();
-    let nr = r.excited.len();
-    if nr == 0 || n < (nr + 2).max(2 * s.correlation) {
+    if r.excited.is_empty() || n < 5.max(2 * s.correlation) {
         return None;
     }
     let nf = n as f64;
@@ -152,8 +199,17 @@ pub fn pooled_constraint(r: &Recording, span: (usize, usize), s: &PoolSettings) 
             }
         }
     }
+    // The directions these samples moved in: a direction the recording
+    // excited elsewhere (the approach) may not move here (a press: only
+    // the normal and the wobble do), and fitting it on noise tilts K.
+    let noise = |dir: &[f64; 3]| (0..3).map(|a| (dir[a] * r.noise_std[a]).powi(2)).sum::<f64>().sqrt();
+    let excited = local_excitation(&cpp, &noise, s.snr);
+    let nr = excited.len();
+    if nr == 0 {
+        return None;
+    }
     // K = C_gp D (Dᵀ C_pp D)⁻¹ Dᵀ over the excited directions D.
-    let d = DMatrix::from_fn(3, nr, |a, j| r.excited[j][a]);
+    let d = DMatrix::from_fn(3, nr, |a, j| excited[j][a]);
     let cpp_m = DMatrix::from_fn(3, 3, |a, b| cpp[a][b]);
     let a_m = d.transpose() * &cpp_m * &d;
     let a_inv = a_m.clone().cholesky()?.inverse();
@@ -173,9 +229,9 @@ pub fn pooled_constraint(r: &Recording, span: (usize, usize), s: &PoolSettings) 
     // Standard error of dᵀK d: residual force along d over the partial excursion.
     let std_err = |dir: &[f64; 3]| (quad(&resid, dir).max(0.0) * quad(&pinv3, dir).max(0.0) / n_eff).sqrt();
     let rms = |dir: &[f64; 3]| quad(&cpp, dir).max(0.0).sqrt();
-    let noise = |dir: &[f64; 3]| (0..3).map(|a| (dir[a] * r.noise_std[a]).powi(2)).sum::<f64>().sqrt();
     let gn = dot(&gm, &gm).sqrt().max(f64::MIN_POSITIVE);
     let u = gm.map(|x| x / gn);
+    let push_excited = quad(&cpp, &u).max(0.0).sqrt() > s.snr * noise(&u);
     let sym: M3 = std::array::from_fn(|a| std::array::from_fn(|b| 0.5 * (k[a][b] + k[b][a])));
 
     // Candidate c: the constrained subspace E from the rows Eᵀ K (friction
@@ -215,17 +271,23 @@ pub fn pooled_constraint(r: &Recording, span: (usize, usize), s: &PoolSettings) 
                 dirs
             };
             let stiffness = dirs.iter().map(|x| quad(&k, x).max(0.0)).collect();
-            return Some(Pooled {
-                constraint: Constraint {
-                    directions: dirs,
-                    stiffness,
-                    windows_used: n,
+            return Some(Fit {
+                pooled: Pooled {
+                    constraint: Constraint {
+                        directions: dirs,
+                        stiffness,
+                        windows_used: n,
+                    },
+                    identified,
+                    // Without sliding the stick bristle reads as a tangential
+                    // stiffness: no evidence against a sliding neighbour's set;
+                    // nor is a part that did not move along every direction
+                    // the recording excited (it cannot test them).
+                    conclusive: soft_shown && sliding && nr >= r.excited.len(),
+                    samples: idx,
                 },
-                identified,
-                // Without sliding the stick bristle reads as a tangential
-                // stiffness: no evidence against a sliding neighbour's set.
-                conclusive: soft_shown && sliding,
-                samples: idx,
+                sliding,
+                push_excited,
             });
         }
         // Is the weakest direction of this candidate shown to be soft?
