@@ -110,6 +110,10 @@ def main() -> None:
     t_np = best_time(lambda: wls_prefix(phi, f, w, window), repeats)
     t_sr = best_time(lambda: sr.rolling_wls(phi, f, window, weights=w, ridge=1e-9), repeats)
     rows.append(("rolling_wls (N=60k, k=10, m=3, W=100)", t_np, t_sr, n, "M samples/s"))
+    # The same with the per-window rank and cond (which the reference does not
+    # compute): with a ridge, a second (unridged) factorisation per window.
+    t_sd = best_time(lambda: sr.rolling_wls_diagnostics(phi, f, window, weights=w, ridge=1e-9), repeats)
+    rows.append(("  + diagnostics (rolling_wls_diagnostics)", t_np, t_sd, n, "M samples/s"))
 
     print(f"load average {os.getloadavg()[0]:.2f}")
     print(f"{'kernel':40s} {'clock':>5s} {'numpy s':>10s} {'segreplay s':>12s} {'ratio':>8s}  throughput")

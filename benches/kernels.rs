@@ -3,7 +3,7 @@
 //! with `/work/shared/bench/numpy_reference.py` run on the same machine.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use segreplay::estimation::rolling_wls::rolling_wls;
+use segreplay::estimation::rolling_wls::{rolling_wls, rolling_wls_theta_kernel, Kernel, WlsConfig};
 use std::hint::black_box;
 
 /// SplitMix64 in `[-1, 1)`: seeded, dependency-free bench data.
@@ -67,6 +67,14 @@ fn bench_rolling_wls(c: &mut Criterion) {
             b.iter(|| rolling_wls(black_box(&phi), &f, n, k, m, None, window, &[ridge], &mut theta).unwrap())
         });
     }
+    // θ only (what `segreplay.rolling_wls` and the NumPy reference return).
+    let cfg = WlsConfig {
+        ridge: vec![1e-9],
+        ..WlsConfig::new(window)
+    };
+    g.bench_function("n60k_k10_m3_W100_ridge_theta_only", |b| {
+        b.iter(|| rolling_wls_theta_kernel(black_box(&phi), &f, n, k, m, None, &cfg, &mut theta, Kernel::Auto).unwrap())
+    });
     g.finish();
 }
 

@@ -13,7 +13,8 @@ def rolling_wls(
     window: int,
     weights: NDArray[np.float64] | None,
     ridge: NDArray[np.float64],
-) -> tuple[NDArray[np.float64], dict[str, NDArray[Any]]]: ...
+    diagnostics: bool = True,
+) -> tuple[NDArray[np.float64], dict[str, NDArray[Any]] | None]: ...
 def estimate_impedance(
     t: NDArray[np.float64],
     p: NDArray[np.float64],

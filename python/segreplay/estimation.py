@@ -105,7 +105,9 @@ def rolling_wls(
     theta : (N, k, m) array
         ``y_j ≈ Σ_c theta[i, c, j] φ_c``. Windows with fewer than k usable
         samples, and rank-deficient windows when ``ridge`` is 0, are NaN (see
-        :func:`rolling_wls_diagnostics`).
+        :func:`rolling_wls_diagnostics`, which also returns the rank and
+        condition of every window; this call skips them, and with a ridge
+        factors each window once instead of twice; ``theta`` is the same).
 
     Raises
     ------
@@ -122,7 +124,15 @@ def rolling_wls(
     >>> np.round(theta[100, :, 0], 12)
     array([3., 2.])
     """
-    return rolling_wls_diagnostics(phi, y, window, weights, ridge)[0]
+    phi_a, y_a, w, r = _wls_inputs(phi, y, weights, ridge)
+    theta, _ = _core.rolling_wls(phi_a, y_a, _window(window), w, r, diagnostics=False)
+    return theta
+
+
+def _window(window: int) -> int:
+    if isinstance(window, bool) or not isinstance(window, int | np.integer):
+        raise DataError(f"window: expected an integer number of samples, got {window!r}", "window")
+    return int(window)
 
 
 def rolling_wls_diagnostics(
@@ -134,9 +144,8 @@ def rolling_wls_diagnostics(
 ) -> tuple[NDArray[np.float64], WlsDiagnostics]:
     """:func:`rolling_wls` and its per-window :class:`WlsDiagnostics`."""
     phi_a, y_a, w, r = _wls_inputs(phi, y, weights, ridge)
-    if isinstance(window, bool) or not isinstance(window, int | np.integer):
-        raise DataError(f"window: expected an integer number of samples, got {window!r}", "window")
-    theta, d = _core.rolling_wls(phi_a, y_a, int(window), w, r)
+    theta, d = _core.rolling_wls(phi_a, y_a, _window(window), w, r)
+    assert d is not None
     diag = WlsDiagnostics(n_samples=d["n_samples"], rank=d["rank"], cond=d["cond"], edge=d["edge"])
     return theta, diag
 

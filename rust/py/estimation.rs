@@ -4,7 +4,9 @@ use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use segreplay::estimation::impedance::{estimate_impedance as core_estimate, ImpedanceConfig, Model};
-use segreplay::estimation::rolling_wls::{rolling_wls_into, WlsConfig, WlsDiagnostics, RANK_RTOL};
+use segreplay::estimation::rolling_wls::{
+    rolling_wls_into, rolling_wls_theta_into, WlsConfig, WlsDiagnostics, RANK_RTOL,
+};
 
 use crate::conv::{
     check_shape, demo_arrays, f64_array, flatten, flatten33, numpy_uninit, opt_f64_array, to_numpy, uninit_values,
@@ -21,9 +23,14 @@ fn diagnostics_dict<'py>(py: Python<'py>, d: WlsDiagnostics, n: usize) -> PyResu
     Ok(out)
 }
 
-/// Rolling weighted least squares: `(theta (N,k,m), diagnostics dict)`.
+/// θ (N,k,m) and, when asked for, the diagnostics.
+type WlsResult<'py> = (Bound<'py, PyArrayDyn<f64>>, Option<Bound<'py, PyDict>>);
+
+/// Rolling weighted least squares: `(theta (N,k,m), diagnostics dict or None)`;
+/// `diagnostics=False` skips them (with a ridge, one factorisation per window
+/// instead of two).
 #[pyfunction]
-#[pyo3(signature = (phi, y, window, weights, ridge))]
+#[pyo3(signature = (phi, y, window, weights, ridge, diagnostics=true))]
 fn rolling_wls<'py>(
     py: Python<'py>,
     phi: &Bound<'py, PyAny>,
@@ -31,7 +38,8 @@ fn rolling_wls<'py>(
     window: usize,
     weights: Option<&Bound<'py, PyAny>>,
     ridge: &Bound<'py, PyAny>,
-) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyDict>)> {
+    diagnostics: bool,
+) -> PyResult<WlsResult<'py>> {
     let phi = f64_array(py, phi, "phi")?;
     check_shape(py, &phi, "phi", &[None, None], "(N,k)")?;
     let (n, k) = (phi.shape[0], phi.shape[1]);
@@ -53,11 +61,17 @@ fn rolling_wls<'py>(
     };
     let mut theta = numpy_uninit(py, &[n, k, m]);
     let out = uninit_values(&mut theta);
+    if !diagnostics {
+        py.detach(|| rolling_wls_theta_into(phi_s, y_s, n, k, m, w_s, &cfg, out))
+            .py(py)?;
+        // On Ok, `rolling_wls_theta_into` wrote every value of theta.
+        return Ok((theta, None));
+    }
     let diag = py
         .detach(|| rolling_wls_into(phi_s, y_s, n, k, m, w_s, &cfg, out))
         .py(py)?;
     // On Ok, `rolling_wls_into` wrote every value of theta.
-    Ok((theta, diagnostics_dict(py, diag, n)?))
+    Ok((theta, Some(diagnostics_dict(py, diag, n)?)))
 }
 
 /// Impedance estimation over a sliding window: a dict of arrays.

@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 use segreplay::estimation::rolling_wls::{
-    rolling_wls, rolling_wls_kernel, rolling_wls_with, Kernel, WlsConfig, WlsDiagnostics,
+    rolling_wls, rolling_wls_kernel, rolling_wls_theta_kernel, rolling_wls_with, Kernel, WlsConfig, WlsDiagnostics,
 };
 use segreplay::CoreError;
 
@@ -217,6 +217,55 @@ fn simd_baseline_and_scalar_kernels_agree() {
             }
             for (&a, &b) in diags[0].cond.iter().zip(&diags[v].cond) {
                 assert!(close(a, b, 1e-8), "cond {a} vs {b}");
+            }
+        }
+    }
+}
+
+#[test]
+fn theta_without_diagnostics_is_the_same_bits() {
+    // With a ridge the θ-only call skips the unridged factorisation; θ must
+    // not change: every kernel, with and without an intercept and weights,
+    // rank-deficient windows (a second constant column) and edges included.
+    let mut deficient = data(12, 4 * 25 + 3, 4, 3, 1.0, 0.5);
+    (0..deficient.n).for_each(|i| deficient.phi[i * 4 + 2] = 0.25);
+    let cases = [
+        (data(13, 4 * 100 + 2, 10, 3, 1.0, 0.5), 100),
+        (data(14, 4 * 30 + 1, 7, 3, 0.0, 0.2), 12),
+        (data(15, 83, 3, 2, 2.0, 1.0), 15),
+        (deficient, 10),
+    ];
+    for (d, window) in &cases {
+        let (n, k, m) = (d.n, d.k, d.m);
+        for ridge in [
+            vec![0.0],
+            vec![1e-9],
+            vec![0.5],
+            (0..k).map(|c| 0.1 * c as f64).collect(),
+        ] {
+            let cfg = WlsConfig {
+                ridge,
+                ..WlsConfig::new(*window)
+            };
+            for kernel in [Kernel::Auto, Kernel::Baseline4, Kernel::Scalar] {
+                for w in [None, Some(&d.w[..])] {
+                    let (mut a, mut b) = (vec![0.0; n * k * m], vec![1.0; n * k * m]);
+                    rolling_wls_kernel(&d.phi, &d.y, n, k, m, w, &cfg, &mut a, kernel).unwrap();
+                    rolling_wls_theta_kernel(&d.phi, &d.y, n, k, m, w, &cfg, &mut b, kernel).unwrap();
+                    let same = a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits());
+                    assert!(
+                        same,
+                        "k = {k}, ridge {:?}, {kernel:?}, weights {}",
+                        cfg.ridge,
+                        w.is_some()
+                    );
+                    // With a ridge every full window is solved (only an unridged
+                    // rank-deficient one, or a short edge window, is NaN).
+                    if cfg.ridge.iter().any(|&r| r > 0.0) {
+                        let full = &a[window / 2 * k * m..(n - window) * k * m];
+                        assert!(full.iter().all(|v| v.is_finite()), "k = {k}, ridge {:?}", cfg.ridge);
+                    }
+                }
             }
         }
     }

@@ -151,7 +151,26 @@ pub fn rolling_wls_into(
     cfg: &WlsConfig,
     theta_out: &mut [MaybeUninit<f64>],
 ) -> Result<WlsDiagnostics> {
-    run(phi, y, n, k, m, weights, cfg, theta_out, Kernel::Auto)
+    let diag = run(phi, y, n, k, m, weights, cfg, theta_out, Kernel::Auto, true)?;
+    Ok(diag.unwrap_or_default())
+}
+
+/// [`rolling_wls_into`] without the diagnostics, for callers that want θ
+/// only: with a ridge, each window then factors only its ridged normal
+/// matrix (the unridged one, which only the rank and cond diagnostics need,
+/// is skipped). θ is bit for bit the same as with diagnostics.
+#[allow(clippy::too_many_arguments)]
+pub fn rolling_wls_theta_into(
+    phi: &[f64],
+    y: &[f64],
+    n: usize,
+    k: usize,
+    m: usize,
+    weights: Option<&[f64]>,
+    cfg: &WlsConfig,
+    theta_out: &mut [MaybeUninit<f64>],
+) -> Result<()> {
+    run(phi, y, n, k, m, weights, cfg, theta_out, Kernel::Auto, false).map(|_| ())
 }
 
 /// One pass over φ (`n ≥ 1` rows of `k`): whether an entry is non-finite,
@@ -230,7 +249,25 @@ pub fn rolling_wls_kernel(
     theta_out: &mut [f64],
     kernel: Kernel,
 ) -> Result<WlsDiagnostics> {
-    run(phi, y, n, k, m, weights, cfg, as_uninit(theta_out), kernel)
+    let diag = run(phi, y, n, k, m, weights, cfg, as_uninit(theta_out), kernel, true)?;
+    Ok(diag.unwrap_or_default())
+}
+
+/// [`rolling_wls_theta_into`] on a chosen [`Kernel`] (for tests).
+#[doc(hidden)]
+#[allow(clippy::too_many_arguments)]
+pub fn rolling_wls_theta_kernel(
+    phi: &[f64],
+    y: &[f64],
+    n: usize,
+    k: usize,
+    m: usize,
+    weights: Option<&[f64]>,
+    cfg: &WlsConfig,
+    theta_out: &mut [f64],
+    kernel: Kernel,
+) -> Result<()> {
+    run(phi, y, n, k, m, weights, cfg, as_uninit(theta_out), kernel, false).map(|_| ())
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -244,7 +281,8 @@ fn run(
     cfg: &WlsConfig,
     theta_out: &mut [MaybeUninit<f64>],
     kernel: Kernel,
-) -> Result<WlsDiagnostics> {
+    diagnostics: bool,
+) -> Result<Option<WlsDiagnostics>> {
     if k == 0 || k > MAX_K {
         return Err(CoreError::data(
             "phi",
@@ -323,7 +361,17 @@ fn run(
         c0,
         kappa: icpt.map(|c| phi[c]),
         rtol: cfg.rank_rtol,
+        diagnostics,
     };
+    if !diagnostics {
+        let mut out = Out {
+            theta: theta_out,
+            rank: &mut [],
+            cond: &mut [],
+        };
+        kernel::run_all(&p, kernel, &mut out);
+        return Ok(None);
+    }
     let mut diag = WlsDiagnostics {
         rank: vec![0; n],
         cond: vec![0.0; n],
@@ -339,5 +387,5 @@ fn run(
         cond: &mut diag.cond,
     };
     kernel::run_all(&p, kernel, &mut out);
-    Ok(diag)
+    Ok(Some(diag))
 }

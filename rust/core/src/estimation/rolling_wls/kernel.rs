@@ -33,13 +33,14 @@ pub(super) struct Problem<'a> {
     pub c0: usize,          // user column of the intercept (internal column 0)
     pub kappa: Option<f64>, // the intercept's value, if there is one
     pub rtol: f64,
+    pub diagnostics: bool, // rank and cond wanted (else `Out::rank`/`cond` are empty)
 }
 
 /// Where the windows' results go (indexed by sample).
 pub(super) struct Out<'a> {
     pub theta: &'a mut [MaybeUninit<f64>], // every element written once
-    pub rank: &'a mut [usize],
-    pub cond: &'a mut [f64],
+    pub rank: &'a mut [usize],             // empty unless `Problem::diagnostics`
+    pub cond: &'a mut [f64],               // empty unless `Problem::diagnostics`
 }
 
 /// The transposition `0 ↔ c0` between internal and user columns.
@@ -234,19 +235,22 @@ fn split_lanes<'a>(
         rank: &mut [],
         cond: &mut [],
     });
+    let diagnostics = !out.rank.is_empty();
     let (mut theta, mut rank, mut cond) = (
         &mut out.theta[first * km..],
-        &mut out.rank[first..],
-        &mut out.cond[first..],
+        &mut out.rank[if diagnostics { first } else { 0 }..],
+        &mut out.cond[if diagnostics { first } else { 0 }..],
     );
     for (l, o) in lane_out.iter_mut().enumerate().take(lanes) {
         let step = if l + 1 < lanes { seg } else { count };
         let (a, rest) = std::mem::take(&mut theta).split_at_mut(step * km);
         (o.theta, theta) = (&mut a[..count * km], rest);
-        let (a, rest) = std::mem::take(&mut rank).split_at_mut(step);
-        (o.rank, rank) = (&mut a[..count], rest);
-        let (a, rest) = std::mem::take(&mut cond).split_at_mut(step);
-        (o.cond, cond) = (&mut a[..count], rest);
+        if diagnostics {
+            let (a, rest) = std::mem::take(&mut rank).split_at_mut(step);
+            (o.rank, rank) = (&mut a[..count], rest);
+            let (a, rest) = std::mem::take(&mut cond).split_at_mut(step);
+            (o.cond, cond) = (&mut a[..count], rest);
+        }
     }
     lane_out
 }
@@ -468,13 +472,15 @@ fn factor<L: Lane, const RIDGED: bool, const RHS: bool>(
 #[cfg_attr(debug_assertions, inline(never))]
 fn solve<L: Lane>(p: &Problem, k: usize, m: usize, t: usize, st: &mut Sums<L>, out: &mut [Out; MAX_LANES]) {
     let (kf, centred) = (L::splat(k as f64), p.kappa.is_some());
-    let (rank, lo, hi) = if p.any_ridge {
+    // With a ridge the unridged factorisation only serves the diagnostics.
+    let (rank, lo, hi) = if !p.any_ridge {
+        factor::<L, false, true>(p, k, m, st, p.rtol, centred)
+    } else if p.diagnostics {
         factor::<L, false, false>(p, k, m, st, p.rtol, centred)
     } else {
-        factor::<L, false, true>(p, k, m, st, p.rtol, centred)
+        (kf, L::splat(1.0), L::splat(1.0))
     };
     let rank = rank.min(st.npos);
-    let cond = L::select(kf.le(rank), hi / lo, L::splat(f64::INFINITY)); // max/min pivot
     let mut solved = rank;
     if p.any_ridge {
         // Positive definite unless a penalty-free column is degenerate: only a
@@ -525,6 +531,10 @@ fn solve<L: Lane>(p: &Problem, k: usize, m: usize, t: usize, st: &mut Sums<L>, o
             row[c].write(x);
         }
     }
+    if !p.diagnostics {
+        return;
+    }
+    let cond = L::select(kf.le(rank), hi / lo, L::splat(f64::INFINITY)); // max/min pivot
     let (mut rb, mut cb) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
     rank.store(&mut rb);
     cond.store(&mut cb);
