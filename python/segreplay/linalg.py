@@ -29,9 +29,9 @@ def as_float64(x: ArrayLike, field: str) -> NDArray[np.float64]:
 def svd3(a: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Singular value decomposition of a stack of 3×3 matrices.
 
-    A drop-in for ``numpy.linalg.svd`` on ``(..., 3, 3)`` input, 20–40× faster
-    (one-sided Jacobi in SIMD lanes, after McAdams et al. 2011; the GIL is
-    released while it runs).
+    A drop-in for ``numpy.linalg.svd`` on ``(..., 3, 3)`` input, about 20×
+    faster on 300 000 matrices (benches/RESULTS.md): one-sided Jacobi in SIMD
+    lanes, after McAdams et al. 2011; the GIL is released while it runs.
 
     Parameters
     ----------
