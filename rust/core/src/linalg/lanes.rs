@@ -59,6 +59,30 @@ pub trait Lane:
         }
         r
     }
+    /// Array of structures in: lane `l` of result `e` is `src[l·E + e]`
+    /// (`LANES` records of `E` values, e.g. row-major 3×3 matrices).
+    #[inline(always)]
+    fn load_records<const E: usize>(src: &[f64]) -> [Self; E] {
+        let src = &src[..Self::LANES * E];
+        std::array::from_fn(|e| {
+            let mut v = Self::splat(0.0);
+            for l in 0..Self::LANES {
+                v.set(l, src[l * E + e]);
+            }
+            v
+        })
+    }
+    /// The inverse of [`Lane::load_records`]: writes lane `l` of `v[e]` to
+    /// `dst[l·E + e]`, every one of the `LANES·E` values.
+    #[inline(always)]
+    fn store_records<const E: usize>(v: &[Self; E], dst: &mut [MaybeUninit<f64>]) {
+        let dst = &mut dst[..Self::LANES * E];
+        for (e, ve) in v.iter().enumerate() {
+            for l in 0..Self::LANES {
+                dst[l * E + e].write(ve.get(l));
+            }
+        }
+    }
     /// `self * a + b` (fused where the lane type says so).
     fn mul_add(self, a: Self, b: Self) -> Self;
     /// Square root.

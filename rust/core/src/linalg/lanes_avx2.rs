@@ -119,6 +119,45 @@ impl Lane for Avx2x4 {
         // has the layout of `f64`; unaligned store.
         unsafe { _mm256_storeu_pd(dst.as_mut_ptr().cast::<f64>(), self.0) }
     }
+    /// Four entries at a time by a 4×4 transpose of four unaligned loads;
+    /// the last `E mod 4` entries lane by lane.
+    #[inline(always)]
+    fn load_records<const E: usize>(src: &[f64]) -> [Self; E] {
+        let src = &src[..4 * E];
+        let mut out = [Self::splat(0.0); E];
+        let mut e0 = 0;
+        while e0 + 4 <= E {
+            let rows = std::array::from_fn(|l| Self::load(&src[l * E + e0..]));
+            out[e0..e0 + 4].copy_from_slice(&Self::transpose4(rows));
+            e0 += 4;
+        }
+        for (e, o) in out.iter_mut().enumerate().skip(e0) {
+            // SAFETY: see the module documentation.
+            o.0 = unsafe { _mm256_set_pd(src[3 * E + e], src[2 * E + e], src[E + e], src[e]) };
+        }
+        out
+    }
+    /// Four entries at a time by a 4×4 transpose and one unaligned store per
+    /// record; the last `E mod 4` entries lane by lane.
+    #[inline(always)]
+    fn store_records<const E: usize>(v: &[Self; E], dst: &mut [MaybeUninit<f64>]) {
+        let dst = &mut dst[..4 * E];
+        let mut e0 = 0;
+        while e0 + 4 <= E {
+            let rows = Self::transpose4([v[e0], v[e0 + 1], v[e0 + 2], v[e0 + 3]]);
+            for (l, r) in rows.iter().enumerate() {
+                r.store_uninit(&mut dst[l * E + e0..]);
+            }
+            e0 += 4;
+        }
+        for (e, ve) in v.iter().enumerate().skip(e0) {
+            let mut a = [0.0f64; 4];
+            ve.store(&mut a);
+            for (l, &x) in a.iter().enumerate() {
+                dst[l * E + e].write(x);
+            }
+        }
+    }
     #[inline(always)]
     fn transpose4(c: [Self; 4]) -> [Self; 4] {
         // SAFETY: see the module documentation (AVX2 checked by dispatch).
@@ -267,6 +306,18 @@ impl<L: Lane> Lane for Pair<L> {
     #[inline(always)]
     fn load(src: &[f64]) -> Self {
         Pair(L::load(src), L::load(&src[L::LANES..]))
+    }
+    #[inline(always)]
+    fn load_records<const E: usize>(src: &[f64]) -> [Self; E] {
+        let (a, b) = (L::load_records::<E>(src), L::load_records::<E>(&src[L::LANES * E..]));
+        std::array::from_fn(|e| Pair(a[e], b[e]))
+    }
+    #[inline(always)]
+    fn store_records<const E: usize>(v: &[Self; E], dst: &mut [MaybeUninit<f64>]) {
+        let (a, b): ([L; E], [L; E]) = (std::array::from_fn(|e| v[e].0), std::array::from_fn(|e| v[e].1));
+        let (lo, hi) = dst.split_at_mut(L::LANES * E);
+        L::store_records(&a, lo);
+        L::store_records(&b, hi);
     }
     #[inline(always)]
     fn store(self, dst: &mut [f64]) {

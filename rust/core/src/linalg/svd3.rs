@@ -166,52 +166,21 @@ unsafe fn batch_avx2(a: &[f64], u: Out, s: Out, vt: Out, cfg: &Svd3Config) {
     batch::<Pair<Avx2x4>>(a, u, s, vt, cfg);
 }
 
-/// Largest lane count of any instantiation of [`batch`] (sizes its buffers).
-const MAX_LANES: usize = 8;
-
 #[inline(always)]
 fn batch<L: Lane>(a: &[f64], u: Out, s: Out, vt: Out, cfg: &Svd3Config) {
     let lanes = L::LANES;
-    debug_assert!(lanes <= MAX_LANES);
     let n = a.len() / 9;
     let full = n / lanes * lanes;
-    // Transposes go through small structure-of-arrays buffers: entry e of
-    // lane l at [e·lanes + l], so every vector is one contiguous load/store.
-    let mut soa_in = [0.0f64; 9 * MAX_LANES];
-    let mut soa_out = [0.0f64; 21 * MAX_LANES];
+    // Records (9 matrix entries, 3 singular values) in and out of the lanes
+    // by 4×4 transposes where the lane type has them.
     for base in (0..full).step_by(lanes) {
-        let src = &a[base * 9..(base + lanes) * 9];
-        for l in 0..lanes {
-            for e in 0..9 {
-                soa_in[e * lanes + l] = src[l * 9 + e];
-            }
-        }
-        let mut m = [L::splat(0.0); 9];
-        for (e, x) in m.iter_mut().enumerate() {
-            *x = L::load(&soa_in[e * lanes..]);
-        }
+        let m = L::load_records::<9>(&a[base * 9..]);
         let (uu, ss, vv) = kernel::<L>(&m, cfg);
-        for r in 0..3 {
-            for c in 0..3 {
-                uu[r][c].store(&mut soa_out[(r * 3 + c) * lanes..]);
-                vv[c][r].store(&mut soa_out[(9 + r * 3 + c) * lanes..]);
-            }
-            ss[r].store(&mut soa_out[(18 + r) * lanes..]);
-        }
-        let (du, dv, ds) = (
-            &mut u[base * 9..(base + lanes) * 9],
-            &mut vt[base * 9..(base + lanes) * 9],
-            &mut s[base * 3..(base + lanes) * 3],
-        );
-        for l in 0..lanes {
-            for e in 0..9 {
-                du[l * 9 + e].write(soa_out[e * lanes + l]);
-                dv[l * 9 + e].write(soa_out[(9 + e) * lanes + l]);
-            }
-            for e in 0..3 {
-                ds[l * 3 + e].write(soa_out[(18 + e) * lanes + l]);
-            }
-        }
+        let ue: [L; 9] = std::array::from_fn(|e| uu[e / 3][e % 3]);
+        let ve: [L; 9] = std::array::from_fn(|e| vv[e % 3][e / 3]); // Vᵀ
+        L::store_records(&ue, &mut u[base * 9..]);
+        L::store_records(&ve, &mut vt[base * 9..]);
+        L::store_records(&ss, &mut s[base * 3..]);
     }
     for i in full..n {
         let m: [f64; 9] = std::array::from_fn(|e| a[i * 9 + e]);
