@@ -420,6 +420,44 @@ mod tests {
         assert_eq!(out[5], 42.0);
     }
 
+    /// Records in and out of the lanes: the transposing AVX2 and Pair
+    /// versions against the definition (lane l of entry e ↔ src[l·E + e]).
+    fn records_round_trip<L: Lane, const E: usize>() {
+        let src: Vec<f64> = (0..L::LANES * E).map(|i| i as f64 * 1.25 - 7.0).collect();
+        let v = L::load_records::<E>(&src);
+        for (e, ve) in v.iter().enumerate() {
+            for l in 0..L::LANES {
+                assert_eq!(ve.get(l), src[l * E + e], "E = {E}, entry {e}, lane {l}");
+            }
+        }
+        let mut out = vec![MaybeUninit::new(f64::NAN); L::LANES * E + 1];
+        L::store_records(&v, &mut out);
+        // SAFETY: every element was initialised above.
+        let out: Vec<f64> = out.iter().map(|x| unsafe { x.assume_init() }).collect();
+        assert_eq!(&out[..L::LANES * E], &src[..], "E = {E}");
+        assert!(out[L::LANES * E].is_nan(), "E = {E}: wrote past the records");
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn check_records() {
+        records_round_trip::<Avx2x4, 3>();
+        records_round_trip::<Avx2x4, 4>();
+        records_round_trip::<Avx2x4, 9>();
+        records_round_trip::<Pair<Avx2x4>, 9>();
+        records_round_trip::<Pair<Avx2x4>, 3>();
+    }
+
+    #[test]
+    fn records_in_and_out_of_the_lanes() {
+        records_round_trip::<f64, 9>();
+        records_round_trip::<super::super::lanes::F64x4<false>, 9>();
+        records_round_trip::<super::super::lanes::F64x4<false>, 3>();
+        if dispatch() == Simd::Avx2Fma {
+            // SAFETY: dispatch() confirmed AVX2 and FMA.
+            unsafe { check_records() }
+        }
+    }
+
     #[test]
     fn avx2_lanes_match_scalar_lanes() {
         if dispatch() == Simd::Avx2Fma {
