@@ -25,6 +25,13 @@
 //! fitting x on noise tilts K. When the sliding samples did not move along
 //! the push (the tool sinks in while it sticks, and slides only in the
 //! wobble), the fit falls back to all samples with the push test.
+//!
+//! A press's single normal is the push's own response, the row `uᵀK` (`u`
+//! the mean push), not the top singular vector of `K`: while the tool sticks
+//! or creeps, the tangential rows carry friction that correlates with the
+//! position, and with a tremor of a few µm such a row dominated `K` (normals
+//! 29–63° off). It is kept only where the data pin its tilt (see `pinned`);
+//! otherwise the normal is the push direction, not identified.
 
 use super::constraints::Constraint;
 use crate::linalg::svd3;
@@ -74,6 +81,15 @@ pub struct Pooled {
     pub conclusive: bool,
     /// The samples that entered the fit.
     pub samples: Vec<usize>,
+}
+
+/// Largest tilt of a press's normal (from the stiffness) that the data may
+/// leave uncertain, rad (3 standard errors); the agreement of segments is 5°.
+const PRESS_TILT: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// `Aᵀ x`.
+fn matvec_t(a: &M3, x: &[f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|j| (0..3).map(|i| a[i][j] * x[i]).sum())
 }
 
 fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
@@ -238,6 +254,18 @@ fn pooled_fit(r: &Recording, span: (usize, usize), s: &PoolSettings, allow_slidi
     // left in the tangential rows drops out), then the principal directions
     // of sym(K) inside E.
     let candidate = |c: usize| -> Vec<[f64; 3]> {
+        if c == 1 && !sliding {
+            // A press: no sliding friction was removed, and while the tool
+            // sticks or creeps the tangential rows of K carry the bristle and
+            // creep friction, large and position-correlated when the wobble
+            // is small: the top singular vector of K can be such a row. The
+            // normal is the push's own response, the row uᵀK.
+            let n = matvec_t(&k, &u);
+            let nn = dot(&n, &n).sqrt();
+            if nn > 0.0 && nn.is_finite() {
+                return vec![n.map(|x| x / nn)];
+            }
+        }
         let mut e: Vec<[f64; 3]> = svd3(&k).vt[..c].to_vec();
         for _ in 0..6 {
             e = svd3(&mat_mul(&projector(&e), &k)).vt[..c].to_vec();
@@ -247,6 +275,25 @@ fn pooled_fit(r: &Recording, span: (usize, usize), s: &PoolSettings, allow_slidi
         }
         let pr = projector(&e);
         svd3(&mat_mul(&mat_mul(&pr, &sym), &pr)).vt[..c].to_vec()
+    };
+    // A press's normal d from the stiffness is kept only when it is
+    // physical (stiff, within 45° of the push: μ ≤ 1) and pinned: its tilt
+    // toward the least-excited direction across it, |dᵀK t| / dᵀK d, has a
+    // standard error below a third of PRESS_TILT; a wobble of a few µm
+    // (near the position noise) leaves it to chance and to the creep
+    // friction. With a single excited direction, within PRESS_TILT of the push.
+    let pinned = |d: &[f64; 3]| -> bool {
+        let kd = quad(&k, d);
+        if nr == 1 {
+            // One excited direction: K d' ∝ its column for every d' across,
+            // so the normal is that direction by construction, and nothing
+            // across it is tested. Kept only if the push agrees with it.
+            return kd > 0.0 && dot(d, &u).abs() >= PRESS_TILT.cos();
+        }
+        let across: M3 = std::array::from_fn(|a| std::array::from_fn(|b| f64::from(a == b) - d[a] * d[b]));
+        let widest = svd3(&mat_mul(&mat_mul(&across, &pinv3), &across)).s[0].max(0.0);
+        let se = (quad(&resid, d).max(0.0) * widest / n_eff).sqrt();
+        kd > 0.0 && dot(d, &u).abs() >= std::f64::consts::FRAC_1_SQRT_2 && 3.0 * se <= PRESS_TILT.tan() * kd
     };
     let mut soft_shown = true; // the direction after the accepted ones is confidently soft
     for c in (1..=nr.min(3)).rev() {
@@ -258,7 +305,14 @@ fn pooled_fit(r: &Recording, span: (usize, usize), s: &PoolSettings, allow_slidi
         let pushes = sliding || dirs.iter().all(|x| dot(x, &u).abs() >= s.push_share);
         let strong = top > 0.0 && stiff.iter().all(|&x| x >= s.ratio * top);
         if c == 1 || (strong && excited && pushes && inside >= 1.0 - 0.5 * s.push_share) {
-            let identified = excited && top > 0.0;
+            let mut identified = excited && top > 0.0;
+            let mut dirs = dirs;
+            if c == 1 && !sliding && !pinned(&dirs[0]) {
+                // The data do not pin a press's normal better than its push
+                // does (module docs): the push direction, not identified.
+                dirs = vec![u];
+                identified = false;
+            }
             // Two directions about equally stiff (an edge of two equal
             // surfaces: K isotropic in their plane, only the plane is
             // identifiable): the pair of the plane that shares the push
