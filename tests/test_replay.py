@@ -166,3 +166,24 @@ def test_an_edge_is_replayed_pushing_into_both_surfaces() -> None:
     for s in demo.truth["surfaces"]:
         pushed = -(trace.f_true[rows] @ np.asarray(s["normal"]))
         assert np.median(pushed) > 3.0  # each wall of the edge is pushed
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_two_touches_replay_without_a_loss(seed: int) -> None:
+    """Two separate touches: the second one's impact is its own first touch, not the tail of the
+    first contact (the tool still touches for a few ms after the switch to free motion); counting
+    from that tail turned the free flight in between into a contact loss on every seed."""
+    demo = datasets.synthetic_contact_task(seed=seed, contacts=2)
+    program = sr.segment(demo)
+    assert [s.kind for s in program.segments].count("contact") == 2
+    trace = sr.replay(program)
+    m = sr.evaluate(trace, program)
+    assert m["completed"] and m["contact_segments"] == 2 and m["contact_losses"] == 0, m
+    assert m["force_rms_error_rel"] <= 0.10, m
+    # The truth agrees: after each first touch (+100 ms) the normal force stays above 0.5 N.
+    fn = -(trace.f_true @ np.array([0.0, 0.0, 1.0]))
+    for k, seg in enumerate(program.segments):
+        if seg.kind == "contact":
+            rows = np.flatnonzero((trace.segment == k) & (trace.mode == MODES.index("contact")))
+            settled = rows[trace.t[rows] >= trace.t[rows[0]] + 0.1]
+            assert fn[settled].min() > 0.5, (k, fn[settled].min())

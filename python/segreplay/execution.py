@@ -391,8 +391,16 @@ def evaluate(
         seg_normal = _unit(seg.normal)
         n = max(normals, key=lambda m: float(m @ seg_normal)) if normals else seg_normal
         fn = -(trace.f_true @ n)
-        touching = np.flatnonzero(trace.penetration[previous_end : b + 1] > 0.0)
-        touch = previous_end + int(touching[0]) if touching.size else a
+        # The first touch of this segment: skip the tail of the previous
+        # contact (the tool still touches while it lifts off after the switch
+        # to free motion), which is not this segment's impact; without a lift
+        # (contiguous contact segments) the touch is the segment's start.
+        start = previous_end
+        if start > 0 and trace.penetration[start - 1] > 0.0:
+            while start <= b and trace.penetration[start] > 0.0:
+                start += 1
+        touching = np.flatnonzero(trace.penetration[start : b + 1] > 0.0)
+        touch = start + int(touching[0]) if touching.size else a
         previous_end = b + 1
         after = trace.t[touch : b + 1] - trace.t[touch]
         window = fn[touch : b + 1]
