@@ -420,3 +420,19 @@ def test_a_press_with_a_tremor(seed: int, wobble: float) -> None:
     if wobble == 1e-4:
         m = sr.evaluate(sr.replay(program), program)
         assert m["completed"] and m["contact_losses"] == 0, m
+
+
+@pytest.mark.parametrize("force_std", [0.2, 0.3, 0.5])
+@pytest.mark.parametrize("seed", [0, 11])
+def test_a_noisy_force_sensor_keeps_the_boundaries(seed: int, force_std: float) -> None:
+    """The simulated teacher's wipe with a noisy force sensor (σ 0.2–0.5 N, 4–10× the default): the
+    person's release plateaus near 1 N for ~100 ms before the tool leaves, under the per-sample level
+    of 4σ, and noise dips ended the walk early — the release was 92–189 ms early. The boundaries are
+    now refined on a short moving average (≤ 20 ms) through dips shorter than 5 ms. Measured: 1–17 ms."""
+    from segreplay.scoring import segmentation_scores
+
+    demo = sr.simulate_demonstration("wipe", seed=seed, noise={"force_std": force_std})
+    program = sr.segment(demo)
+    s = segmentation_scores(program, demo.truth)
+    assert [seg.kind for seg in program.segments].count("contact") == s["contacts_true"] == 1
+    assert s["boundary_error_max_s"] <= 0.020, s

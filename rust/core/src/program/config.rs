@@ -31,7 +31,11 @@ pub struct SegmentConfig {
     /// Default 0.3 s.
     pub min_segment: f64,
     /// Boundaries are refined to where the force along the contact's mean
-    /// force direction leaves the noise: this many noise σ. Default 4.
+    /// force direction leaves the noise: this many noise σ. Default 4. When
+    /// that level exceeds 3 % of the force scale (a noisy sensor), the force
+    /// is averaged over up to 20 ms first and the level divided by the
+    /// square root of the samples averaged; dips shorter than 5 ms do not
+    /// end a contact.
     pub onset_sigmas: f64,
     /// The free-space force bias, N; `None` estimates it (median of the
     /// force away from contact).

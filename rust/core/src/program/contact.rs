@@ -112,14 +112,20 @@ pub fn hysteresis_intervals(m: &[f64], f_on: f64, f_off: f64, dwell: usize) -> V
 
 /// Moves each interval's start back to the force onset and its end forward
 /// to the release: the first / last sample whose force along the interval's
-/// mean force direction exceeds `level` (N), never crossing a neighbour.
+/// mean force direction, averaged over `smooth` samples (centred), exceeds
+/// `level` (N), never crossing a neighbour. The walk goes on through dips
+/// below `level` shorter than `sustain` samples (noise near the level, not
+/// the release).
 pub fn refine_boundaries(
     f: &[[f64; 3]],
     bias: &[f64; 3],
     intervals: &[(usize, usize)],
     level: f64,
+    smooth: usize,
+    sustain: usize,
 ) -> Vec<(usize, usize)> {
     let n = f.len();
+    let (smooth, sustain) = (smooth.max(1), sustain.max(1));
     let mut out: Vec<(usize, usize)> = Vec::with_capacity(intervals.len());
     for (k, &(a, b)) in intervals.iter().enumerate() {
         let mut u = [0.0; 3];
@@ -129,16 +135,43 @@ pub fn refine_boundaries(
             }
         }
         let norm = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt().max(f64::MIN_POSITIVE);
-        let s = |i: usize| (0..3).map(|c| (f[i][c] - bias[c]) * u[c] / norm).sum::<f64>();
         let lo = out.last().map_or(0, |&(_, e)| e + 1);
         let hi = intervals.get(k + 1).map_or(n - 1, |&(na, _)| na - 1);
-        let mut start = a;
-        while start > lo && s(start - 1) > level {
-            start -= 1;
+        // Prefix sums of the force along u over lo..=hi, for the averages.
+        let mut cum = Vec::with_capacity(hi - lo + 2);
+        cum.push(0.0);
+        for x in &f[lo..=hi] {
+            let s: f64 = (0..3).map(|c| (x[c] - bias[c]) * u[c] / norm).sum();
+            cum.push(cum.last().copied().unwrap_or(0.0) + s);
         }
-        let mut end = b;
-        while end < hi && s(end + 1) > level {
-            end += 1;
+        let avg = |i: usize| {
+            let (x, y) = (
+                i.saturating_sub(smooth / 2).max(lo),
+                (i + smooth - 1 - smooth / 2).min(hi),
+            );
+            (cum[y + 1 - lo] - cum[x - lo]) / (y + 1 - x) as f64
+        };
+        let (mut start, mut below) = (a, 0);
+        for i in (lo..a).rev() {
+            if avg(i) > level {
+                (start, below) = (i, 0);
+            } else {
+                below += 1;
+                if below >= sustain {
+                    break;
+                }
+            }
+        }
+        let (mut end, mut below) = (b, 0);
+        for i in b + 1..=hi {
+            if avg(i) > level {
+                (end, below) = (i, 0);
+            } else {
+                below += 1;
+                if below >= sustain {
+                    break;
+                }
+            }
         }
         out.push((start, end));
     }

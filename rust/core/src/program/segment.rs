@@ -101,9 +101,22 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], cfg: &SegmentConfig) -> Result<(
             raw = hysteresis_intervals(&m, f_on, f_off, dwell_n);
         }
     }
-    let level = (cfg.onset_sigmas * stats.noise).max(1e-3 * f_on);
+    // The boundaries go to where the force leaves the noise. A noisy sensor
+    // (the level above 3 % of the force scale: a slow release plateaus
+    // near 1 N) refines on a moving average of at most 20 ms, which brings
+    // the level down toward that fraction; dips shorter than 5 ms are noise.
+    let sigma_level = (cfg.onset_sigmas * stats.noise).max(1e-3 * f_on);
+    let floor = 0.03 * stats.scale;
+    let max_smooth = ((0.02 / dt).round() as usize).max(1);
+    let smooth = if floor > 0.0 && sigma_level > floor {
+        ((sigma_level / floor).powi(2).ceil().min(max_smooth as f64) as usize).max(1)
+    } else {
+        1
+    };
+    let level = sigma_level / (smooth as f64).sqrt();
+    let sustain = ((0.005 / dt).round() as usize).max(2);
     let mut contacts: Vec<(usize, usize)> = Vec::new();
-    for (a, b) in refine_boundaries(&f3, &stats.bias, &raw, level) {
+    for (a, b) in refine_boundaries(&f3, &stats.bias, &raw, level, smooth, sustain) {
         match contacts.last_mut() {
             Some(last) if a <= last.1 + 1 => last.1 = b,
             _ => contacts.push((a, b.max(a + 1).min(n - 1))),
