@@ -164,7 +164,9 @@ def segment(
     min_segment : float
         Shortest stretch of one set of constrained directions inside a contact, s.
     onset_sigmas : float
-        Boundary refinement level in free-space force-noise σ.
+        Boundary refinement level in free-space force-noise σ (for a noisy
+        sensor, on a moving average of up to 20 ms; dips shorter than 5 ms
+        do not end a contact).
     force_bias : 3 floats, optional
         Known sensor bias, N; default: estimated from the free samples.
     path_rate : float
