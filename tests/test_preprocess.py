@@ -209,3 +209,48 @@ def test_piecewise_linear_signals_are_resampled_exactly(seed: int, rate: float, 
     # uniform within the 1e-6 relative jitter below which the input is kept as it is
     np.testing.assert_allclose(np.diff(clean.t), 1.0 / rep.rate, rtol=2e-6)
     assert clean.t[0] == t[0] and clean.t[-1] <= t[-1]
+
+
+@pytest.mark.parametrize("drift", [0.3, 1.0, 2.0])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_drifting_bias_is_removed(seed: int, drift: float) -> None:
+    """A strain-gauge sensor warming up: on the analytic wipe (rest, touch, wipe, lift, return, rest),
+    the bias moves linearly by ``drift`` N over the recording. The change between the first and the
+    last quiet part is removed as a linear drift, and the segmentation finds the true contact
+    (segmenting the raw recording, 0.5 N of drift kept the contact on to the end: boundaries
+    1.6–2.4 s off, normals 46–62° off)."""
+    from segreplay.datasets import synthetic_contact_task
+    from segreplay.scoring import segmentation_scores
+
+    demo = synthetic_contact_task(seed=seed)
+    ramp = np.outer((demo.t - demo.t[0]) / (demo.t[-1] - demo.t[0]), [0.3, -0.2, 1.0]) * drift
+    drifting = sr.Demonstration(demo.t, demo.p, demo.f + ramp + BIAS, truth=demo.truth)
+    clean, rep = sr.preprocess(drifting)
+    assert rep.bias_drift is not None and rep.bias_drift_interval is not None and rep.bias_interval
+    # The drift between the middles of the two quiet parts, against the ramp's own change there.
+    mids = [0.5 * sum(rep.bias_interval), 0.5 * sum(rep.bias_drift_interval)]
+    want = np.array([0.3, -0.2, 1.0]) * drift * (mids[1] - mids[0]) / (demo.t[-1] - demo.t[0])
+    np.testing.assert_allclose(rep.bias_drift, want, atol=0.02)
+    assert any("drift" in n for n in rep.notes)
+    s = segmentation_scores(sr.segment(clean), clean.truth)
+    assert s["contacts_found"] == s["contacts_true"] == 1, s
+    assert s["boundary_error_max_s"] <= 0.020 and s["normal_error_deg"] <= 1.0, s
+    # Without the drift removal, 2 N of drift keeps the contact on: the test can tell (the
+    # smaller drifts stay under f_off once the start's bias is removed).
+    kept, rep_kept = sr.preprocess(drifting, drift=False)
+    assert rep_kept.bias_drift is None
+    if drift >= 2.0:
+        assert segmentation_scores(sr.segment(kept), kept.truth)["boundary_error_max_s"] > 0.1
+
+
+def test_a_recording_that_ends_pressing_has_no_drift(rng: np.random.Generator) -> None:
+    """The last quiet part is a light press (2 N held to the end, under the 10 N contact): far
+    from the start's bias compared with the noise, but not free space, so nothing is removed as
+    drift — only the start's constant bias."""
+    raw = recording(rng, 1000.0, 1)
+    t = raw.t
+    hold = smoothstep((t - 3.6) / 0.1)[:, None] * np.array([0.0, 0.0, -2.0])
+    ends_pressing = sr.Demonstration(t, raw.p, raw.f + hold, truth=raw.truth)
+    _, rep = sr.preprocess(ends_pressing)
+    assert rep.bias_drift is None
+    np.testing.assert_allclose(rep.bias or [], BIAS, atol=0.02)

@@ -81,9 +81,16 @@ def add_input_arguments(parser: argparse.ArgumentParser) -> None:
     )
     g.add_argument("--rate", type=float, metavar="HZ", help="resample to HZ (default: the median rate)")
     g.add_argument("--keep-bias", action="store_true", help="do not remove the free-space force bias")
+    g.add_argument(
+        "--no-drift",
+        action="store_true",
+        help="remove a constant bias only, not a drift between the first and the last quiet part",
+    )
 
 
 def load_input(args: argparse.Namespace) -> tuple[Demonstration, Preprocessing]:
     """Load ``args.demo`` (with the bag options) and preprocess it (with the preprocessing options)."""
     demo = Demonstration.load(args.demo, **bag_options(args))
-    return preprocess(demo, force_on=args.force_on, rate=args.rate, remove_bias=not args.keep_bias)
+    return preprocess(
+        demo, force_on=args.force_on, rate=args.rate, remove_bias=not args.keep_bias, drift=not args.no_drift
+    )

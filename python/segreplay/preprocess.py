@@ -28,7 +28,11 @@ result's ``meta["preprocessing"]``):
    recording; windows of ``quiet_window``, at least 10 samples) and
    the tool moves slower than ``max_speed`` — and subtracted. A
    demonstration starts in free space (approach → contact → ...); give
-   ``bias_interval`` when a recording does not.
+   ``bias_interval`` when a recording does not. When the recording also ends
+   at rest (its last quiet part's force differs from the first's by more
+   than three noise floors but by less than a quarter of the contact forces),
+   the difference is a drift of the sensor, removed linearly in time between
+   the two parts.
 """
 
 from __future__ import annotations
@@ -76,6 +80,9 @@ class Preprocessing:
         The free-space force bias removed, N (``None``: none removed).
     bias_interval : [t0, t1] or None
         Where it was estimated, s.
+    bias_drift : list of 3 floats or None
+        How much the bias changed by the last quiet part (``bias_drift_interval``,
+        s), removed as a linear drift between the two (``None``: no drift).
     force_noise : list of 3 floats or None
         Noise floor of each force component used for the quiet test, N.
     notes : list of str
@@ -97,6 +104,8 @@ class Preprocessing:
     holds_interpolated: bool
     bias: list[float] | None = None
     bias_interval: list[float] | None = None
+    bias_drift: list[float] | None = None
+    bias_drift_interval: list[float] | None = None
     force_noise: list[float] | None = None
     notes: list[str] = field(default_factory=list)
 
@@ -161,10 +170,10 @@ def _rolling(x: Array, w: int) -> tuple[Array, Array]:
     return mean, np.sqrt(var)
 
 
-def _first_quiet(
+def _quiet_runs(
     t: Array, p: Array, f: Array, window: int, min_quiet: float, max_speed: float | None
-) -> tuple[slice | None, Array]:
-    """The samples of the first quiet run (or None) and the per-axis force noise floor."""
+) -> tuple[list[slice], Array]:
+    """The quiet runs of at least ``min_quiet`` s, in time order, and the per-axis force noise floor."""
     _, fstd = _rolling(f, window)
     floor = np.maximum(np.percentile(fstd, 10, axis=0), 1e-3)
     quiet = (fstd <= 4.0 * floor).all(axis=1)
@@ -174,11 +183,45 @@ def _first_quiet(
         quiet &= speed <= max_speed
     # Windows i .. j quiet ⇒ samples i .. j + window − 1 quiet.
     edges = np.flatnonzero(np.diff(np.concatenate([[0], quiet.astype(np.int8), [0]])))
+    runs = []
     for start, stop in zip(edges[::2], edges[1::2], strict=True):
         last = stop - 1 + window - 1
         if t[last] - t[start] >= min_quiet:
-            return slice(int(start), int(last) + 1), floor
-    return None, floor
+            runs.append(slice(int(start), int(last) + 1))
+    return runs, floor
+
+
+def _drift(
+    t: Array, p: Array, f: Array, runs: list[slice], bias: Array, floor: Array
+) -> tuple[Array, slice] | None:
+    """The change of the free-space bias from the first quiet run to the last, when it is a drift.
+
+    The last quiet run counts as free space again (the recording ends at
+    rest, as it starts) only if it reaches the last 5 % of the recording,
+    the tool rests at least 2 mm from wherever it pushed (the samples above
+    half the 95th-percentile force: a recording that ends pressing lightly
+    is not taken for a drift), its force is far closer to
+    the first run's than the contact forces are (under a quarter of that
+    percentile), and the change is more than three noise floors.
+    """
+    if len(runs) < 2:
+        return None
+    last = runs[-1]
+    # The rest at the end: the run reaches (nearly) the end of the recording.
+    if t[-1] - t[last.stop - 1] > 0.05 * (t[-1] - t[0]):
+        return None
+    change = np.mean(f[last], axis=0) - bias
+    scale = float(np.percentile(np.linalg.norm(f - bias, axis=1), 95))
+    size = float(np.linalg.norm(change))
+    if size <= 3.0 * float(np.linalg.norm(floor)) or size >= 0.25 * scale:
+        return None
+    pushing = np.linalg.norm(f - bias, axis=1) >= 0.5 * scale
+    if not pushing.any():
+        return None
+    off = float(np.min(np.linalg.norm(p[pushing] - np.mean(p[last], axis=0), axis=1)))
+    if off < 2e-3:
+        return None
+    return change, last
 
 
 def preprocess(
@@ -187,6 +230,7 @@ def preprocess(
     force_on: ForceOn = "environment",
     rate: float | None = None,
     remove_bias: bool = True,
+    drift: bool = True,
     interpolate_holds: bool = True,
     bias_interval: tuple[float, float] | None = None,
     min_quiet: float = 0.1,
@@ -207,6 +251,10 @@ def preprocess(
         when the input is already uniform).
     remove_bias : bool
         Estimate the free-space force bias and subtract it.
+    drift : bool
+        Also remove a linear drift of the bias between the first and the last
+        quiet part (a strain-gauge sensor warming up), when the last one is
+        free space too (module notes, step 4).
     interpolate_holds : bool
         Replace held force samples by interpolation between true updates.
     bias_interval : (t0, t1), optional
@@ -294,6 +342,8 @@ def preprocess(
     bias: Array | None = None
     where: list[float] | None = None
     noise: list[float] | None = None
+    drift_change: Array | None = None
+    drift_where: list[float] | None = None
     if remove_bias:
         if bias_interval is not None:
             t0, t1 = (float(x) for x in bias_interval)
@@ -310,15 +360,30 @@ def preprocess(
             if window >= len(t):
                 notes.append("recording too short to find a quiet part: no bias removed")
             else:
-                found, floor = _first_quiet(t, p, f, window, min_quiet, max_speed)
+                runs, floor = _quiet_runs(t, p, f, window, min_quiet, max_speed)
                 noise = floor.tolist()
-                if found is None:
+                if not runs:
                     notes.append(f"no quiet free-space part of {min_quiet:g} s found: no bias removed")
                 else:
+                    found = runs[0]
                     bias = np.mean(f[found], axis=0)
                     where = [float(t[found.start]), float(t[found.stop - 1])]
+                    if drift:
+                        d = _drift(t, p, f, runs, bias, floor)
+                        if d is not None:
+                            drift_change, last = d
+                            drift_where = [float(t[last.start]), float(t[last.stop - 1])]
         if bias is not None:
             f = f - bias
+        if drift_change is not None and where is not None and drift_where is not None:
+            # Linear in time between the middles of the two quiet runs.
+            t0, t1 = 0.5 * (where[0] + where[1]), 0.5 * (drift_where[0] + drift_where[1])
+            ramp = np.clip((t - t0) / (t1 - t0), 0.0, 1.0)
+            f = f - ramp[:, None] * drift_change
+            notes.append(
+                f"force bias drifted by {np.round(drift_change, 3).tolist()} N between the first and "
+                "the last quiet part: removed as a linear drift"
+            )
 
     report = Preprocessing(
         force_on=force_on,
@@ -335,6 +400,8 @@ def preprocess(
         holds_interpolated=interpolated,
         bias=None if bias is None else [float(x) for x in bias],
         bias_interval=where,
+        bias_drift=None if drift_change is None else [float(x) for x in drift_change],
+        bias_drift_interval=drift_where,
         force_noise=noise,
         notes=notes,
     )
