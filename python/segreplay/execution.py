@@ -397,8 +397,8 @@ def evaluate(
         # (contiguous contact segments) the touch is the segment's start.
         start = previous_end
         if start > 0 and trace.penetration[start - 1] > 0.0:
-            while start <= b and trace.penetration[start] > 0.0:
-                start += 1
+            lifted = np.flatnonzero(trace.penetration[start : b + 1] <= 0.0)
+            start = start + int(lifted[0]) if lifted.size else b + 1
         touching = np.flatnonzero(trace.penetration[start : b + 1] > 0.0)
         touch = start + int(touching[0]) if touching.size else a
         previous_end = b + 1

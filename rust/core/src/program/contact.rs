@@ -151,31 +151,28 @@ pub fn refine_boundaries(
             );
             (cum[y + 1 - lo] - cum[x - lo]) / (y + 1 - x) as f64
         };
-        let (mut start, mut below) = (a, 0);
-        for i in (lo..a).rev() {
-            if avg(i) > level {
-                (start, below) = (i, 0);
-            } else {
-                below += 1;
-                if below >= sustain {
-                    break;
-                }
-            }
-        }
-        let (mut end, mut below) = (b, 0);
-        for i in b + 1..=hi {
-            if avg(i) > level {
-                (end, below) = (i, 0);
-            } else {
-                below += 1;
-                if below >= sustain {
-                    break;
-                }
-            }
-        }
+        let start = last_above((lo..a).rev(), a, |i| avg(i) > level, sustain);
+        let end = last_above(b + 1..=hi, b, |i| avg(i) > level, sustain);
         out.push((start, end));
     }
     out
+}
+
+/// Walks `steps` from `from`: the last step where `above` holds before it
+/// fails `sustain` times in a row (`from` if it never holds).
+fn last_above(steps: impl Iterator<Item = usize>, from: usize, above: impl Fn(usize) -> bool, sustain: usize) -> usize {
+    let (mut last, mut below) = (from, 0);
+    for i in steps {
+        if above(i) {
+            (last, below) = (i, 0);
+        } else {
+            below += 1;
+            if below >= sustain {
+                break;
+            }
+        }
+    }
+    last
 }
 
 /// The mask of `intervals` dilated by `margin` samples on each side, negated:
