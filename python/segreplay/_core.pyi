@@ -31,20 +31,9 @@ def segment(
     t: NDArray[np.float64],
     p: NDArray[np.float64],
     f: NDArray[np.float64],
-    window: float,
-    model: str,
-    derivative_window: float,
-    derivative_order: int,
-    position_noise: float | None,
-    f_on: float | None,
-    f_off: float | None,
-    dwell: float,
-    constrained_ratio: float,
-    min_segment: float,
-    onset_sigmas: float,
-    force_bias: tuple[float, float, float] | None,
-    path_rate: float,
-) -> tuple[dict[str, Any], dict[str, NDArray[Any]]]: ...
+    settings: str,
+) -> tuple[dict[str, Any], dict[str, Any]]: ...
+def analysis_settings_defaults() -> str: ...
 def synthetic_contact_task(
     points: NDArray[np.float64],
     normals: NDArray[np.float64],

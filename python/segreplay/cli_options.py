@@ -12,7 +12,15 @@ from .demonstration import Demonstration
 from .fileio import atomic_path
 from .preprocess import Preprocessing, preprocess
 
-__all__ = ["Handler", "add_bag_arguments", "add_input_arguments", "bag_options", "load_input", "output_path"]
+__all__ = [
+    "Handler",
+    "add_bag_arguments",
+    "add_input_arguments",
+    "bag_options",
+    "free_space_setting",
+    "load_input",
+    "output_path",
+]
 
 output_path = atomic_path
 """``with output_path(path) as tmp:`` write ``tmp``; it is renamed onto ``path`` only on success."""
@@ -80,17 +88,27 @@ def add_input_arguments(parser: argparse.ArgumentParser) -> None:
         help="what the recorded force acts on (default environment; 'tool' negates it)",
     )
     g.add_argument("--rate", type=float, metavar="HZ", help="resample to HZ (default: the median rate)")
-    g.add_argument("--keep-bias", action="store_true", help="do not remove the free-space force bias")
+    g.add_argument(
+        "--keep-bias",
+        action="store_true",
+        help="use the force as recorded: do not measure and remove the free-space force",
+    )
     g.add_argument(
         "--no-drift",
         action="store_true",
-        help="remove a constant bias only, not a drift between the first and the last quiet part",
+        help="remove one constant free-space bias (the first free part's), not its drift between free parts",
     )
 
 
 def load_input(args: argparse.Namespace) -> tuple[Demonstration, Preprocessing]:
-    """Load ``args.demo`` (with the bag options) and preprocess it (with the preprocessing options)."""
+    """Load ``args.demo`` (with the bag options) and preprocess it (force sign, held samples, uniform
+    grid). The free-space force is the analysis's to measure (:func:`free_space_setting`)."""
     demo = Demonstration.load(args.demo, **bag_options(args))
-    return preprocess(
-        demo, force_on=args.force_on, rate=args.rate, remove_bias=not args.keep_bias, drift=not args.no_drift
-    )
+    return preprocess(demo, force_on=args.force_on, rate=args.rate, remove_bias=False)
+
+
+def free_space_setting(args: argparse.Namespace) -> str:
+    """The analysis's ``free_space`` model chosen by ``--keep-bias`` / ``--no-drift``."""
+    if args.keep_bias:
+        return "none"
+    return "constant" if args.no_drift else "drift"

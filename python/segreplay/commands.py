@@ -9,7 +9,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from .cli_options import add_input_arguments, load_input, output_path
+from .cli_options import add_input_arguments, free_space_setting, load_input, output_path
 from .demonstration import Demonstration
 from .errors import DataError
 from .estimation import estimate_impedance
@@ -18,7 +18,7 @@ from .figures import plot_demonstration, plot_replay, plot_stiffness, plot_timel
 from .program import TaskProgram
 from .progress import stage
 from .scoring import segmentation_scores
-from .segmentation import segment
+from .segmentation import load_settings, segment
 
 __all__ = ["register_analyze", "register_demo", "register_replay", "write_figures", "write_json"]
 
@@ -85,8 +85,13 @@ def register_analyze(sub: Any) -> None:
     p.add_argument("-o", "--output", required=True, metavar="PROGRAM", help="the program to write (.json)")
     p.add_argument("--plot", metavar="DIR", help="write the figures (PNG) to DIR")
     p.add_argument("--truth", metavar="JSON", help="ground truth to score the segmentation against")
-    p.add_argument("--window", type=float, default=0.3, help="impedance estimation window, s (default 0.3)")
-    p.add_argument("--model", choices=("K", "KB", "KBM"), default="K", help="impedance model (default K)")
+    p.add_argument(
+        "--config",
+        metavar="FILE",
+        help="analysis settings (TOML or JSON, any subset; `segreplay schema settings` lists them)",
+    )
+    p.add_argument("--window", type=float, help="impedance estimation window, s (default 0.3)")
+    p.add_argument("--model", choices=("K", "KB", "KBM"), help="impedance model (default K)")
     p.add_argument("--f-on", type=float, help="contact-on force threshold, N (default: from the data)")
     p.add_argument("--f-off", type=float, help="contact-off force threshold, N (default: f_on / 2)")
     p.set_defaults(handler=_analyze)
@@ -96,9 +101,18 @@ def _analyze(args: argparse.Namespace) -> int:
     quiet = args.quiet
     with stage("loading", enabled=not quiet):
         demo, report = load_input(args)
+    settings = load_settings(args.config) if args.config else {}
+    if args.keep_bias or args.no_drift:
+        settings["free_space"] = free_space_setting(args)
     with stage("segmenting", enabled=not quiet):
         program = segment(
-            demo, window=args.window, model=args.model, f_on=args.f_on, f_off=args.f_off, source=args.demo
+            demo,
+            settings=settings,
+            window=args.window,
+            model=args.model,
+            f_on=args.f_on,
+            f_off=args.f_off,
+            source=args.demo,
         )
     truth = _read_json(args.truth, "truth") if args.truth else demo.truth
     scores = segmentation_scores(program, truth) if truth.get("contact_intervals") is not None else None
@@ -112,8 +126,6 @@ def _analyze(args: argparse.Namespace) -> int:
     done = [f"{report.n_out} samples at {report.rate:.0f} Hz"]
     if report.resampled:
         done.append(f"resampled from {report.rate_in:.0f} Hz")
-    if report.bias is not None:
-        done.append("bias removed (" + ", ".join(f"{b:+.3f}" for b in report.bias) + ") N")
     print(f"{args.output}: {len(kinds)} segments ({kinds.count('contact')} contact); " + "; ".join(done))
     if scores is not None:
         print(_table({"segmentation": scores}))

@@ -9,7 +9,9 @@ directions and singular values over time, the stiffness estimate).
 from __future__ import annotations
 
 import hashlib
+import json
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal, overload
@@ -23,7 +25,7 @@ from .demonstration import check_rows, check_time
 from .errors import DataError
 from .program import TaskProgram
 
-__all__ = ["SegmentationAnalysis", "segment"]
+__all__ = ["SegmentationAnalysis", "default_settings", "load_settings", "segment"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -48,6 +50,19 @@ class SegmentationAnalysis:
     K : (N, 3, 3) array
         The stiffness estimate, N/m.
     identifiable : (N,) bool array
+    constraints : list of dict
+        Per contact segment (program order): ``identified``,
+        ``unidentified_reason``, ``normal_std_err_deg``, ``stiffness_interval``.
+    bias_source : {"free_space", "given", "none"}
+        Where the removed free-space force came from.
+    free_space_force : (N, 3) array
+        The free-space force removed, N.
+    bias_drift : 3 floats
+        Its change from the first free part to the last, N.
+    contact_surfaces : list of dict
+        The surface under each hysteresis contact (``normal``, ``level`` m,
+        ``band`` m, ``penetration`` m, ``tolerance`` m: the height above it
+        that still touches it), for the off-surface test.
     """
 
     t: Array
@@ -58,6 +73,11 @@ class SegmentationAnalysis:
     n_constrained: NDArray[np.uint8]
     K: Array
     identifiable: NDArray[np.bool_]
+    constraints: list[dict[str, Any]]
+    bias_source: str
+    free_space_force: Array
+    bias_drift: list[float]
+    contact_surfaces: list[dict[str, Any]]
 
 
 def _sha256(path: str | os.PathLike[str]) -> str:
@@ -74,22 +94,77 @@ def _sha256(path: str | os.PathLike[str]) -> str:
     return h.hexdigest()
 
 
+_LEGACY = (
+    "f_on",
+    "f_off",
+    "dwell",
+    "constrained_ratio",
+    "min_segment",
+    "onset_sigmas",
+    "path_rate",
+)
+_IMPEDANCE = ("window", "model", "derivative_window", "derivative_order", "position_noise")
+
+
+def default_settings() -> dict[str, Any]:
+    """The analysis settings' documented defaults (``segreplay::segmentation::AnalysisSettings``), as a dict.
+
+    Every field has its unit, meaning and reason in the Rust doc comment and in
+    ``segreplay schema settings``; ``segreplay analyze --config FILE`` and
+    ``sr.segment(settings=...)`` take any subset of them.
+    """
+    defaults: dict[str, Any] = json.loads(_core.analysis_settings_defaults())
+    return defaults
+
+
+def load_settings(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Analysis settings from a TOML or JSON file (any subset of the fields)."""
+    p = Path(path)
+    try:
+        raw = p.read_bytes()
+    except OSError as e:
+        raise DataError(f"config: cannot read {os.fspath(path)!r}: {e.strerror}", "config") from None
+    try:
+        if p.suffix.lower() == ".toml":
+            import tomllib
+
+            data: Any = tomllib.loads(raw.decode("utf-8"))
+        else:
+            data = json.loads(raw.decode("utf-8"))
+    except (ValueError, UnicodeDecodeError) as e:
+        raise DataError(f"config: {os.fspath(path)!r} is not valid TOML/JSON ({e})", "config") from None
+    if not isinstance(data, dict):
+        raise DataError(f"config: {os.fspath(path)!r} must hold a table of settings", "config")
+    return data
+
+
+def _merge(base: dict[str, Any], extra: Mapping[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for k, v in extra.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), dict):
+            out[k] = _merge(out[k], v)
+        else:
+            out[k] = v
+    return out
+
+
 @overload
 def segment(
     demo: Any,
     *,
-    window: float = 0.3,
-    model: Literal["K", "KB", "KBM"] = "K",
+    settings: Mapping[str, Any] | None = None,
+    window: float | None = None,
+    model: Literal["K", "KB", "KBM"] | None = None,
     f_on: float | None = None,
     f_off: float | None = None,
-    dwell: float = 0.03,
-    constrained_ratio: float = 0.2,
-    min_segment: float = 0.3,
-    onset_sigmas: float = 4.0,
+    dwell: float | None = None,
+    constrained_ratio: float | None = None,
+    min_segment: float | None = None,
+    onset_sigmas: float | None = None,
     force_bias: tuple[float, float, float] | None = None,
-    path_rate: float = 100.0,
-    derivative_window: float = 0.031,
-    derivative_order: int = 5,
+    path_rate: float | None = None,
+    derivative_window: float | None = None,
+    derivative_order: int | None = None,
     position_noise: float | None = None,
     source: str | os.PathLike[str] | None = None,
     return_analysis: Literal[False] = False,
@@ -100,18 +175,19 @@ def segment(
 def segment(
     demo: Any,
     *,
-    window: float = 0.3,
-    model: Literal["K", "KB", "KBM"] = "K",
+    settings: Mapping[str, Any] | None = None,
+    window: float | None = None,
+    model: Literal["K", "KB", "KBM"] | None = None,
     f_on: float | None = None,
     f_off: float | None = None,
-    dwell: float = 0.03,
-    constrained_ratio: float = 0.2,
-    min_segment: float = 0.3,
-    onset_sigmas: float = 4.0,
+    dwell: float | None = None,
+    constrained_ratio: float | None = None,
+    min_segment: float | None = None,
+    onset_sigmas: float | None = None,
     force_bias: tuple[float, float, float] | None = None,
-    path_rate: float = 100.0,
-    derivative_window: float = 0.031,
-    derivative_order: int = 5,
+    path_rate: float | None = None,
+    derivative_window: float | None = None,
+    derivative_order: int | None = None,
     position_noise: float | None = None,
     source: str | os.PathLike[str] | None = None,
     return_analysis: Literal[True],
@@ -121,56 +197,46 @@ def segment(
 def segment(
     demo: Any,
     *,
-    window: float = 0.3,
-    model: Literal["K", "KB", "KBM"] = "K",
+    settings: Mapping[str, Any] | None = None,
+    window: float | None = None,
+    model: Literal["K", "KB", "KBM"] | None = None,
     f_on: float | None = None,
     f_off: float | None = None,
-    dwell: float = 0.03,
-    constrained_ratio: float = 0.2,
-    min_segment: float = 0.3,
-    onset_sigmas: float = 4.0,
+    dwell: float | None = None,
+    constrained_ratio: float | None = None,
+    min_segment: float | None = None,
+    onset_sigmas: float | None = None,
     force_bias: tuple[float, float, float] | None = None,
-    path_rate: float = 100.0,
-    derivative_window: float = 0.031,
-    derivative_order: int = 5,
+    path_rate: float | None = None,
+    derivative_window: float | None = None,
+    derivative_order: int | None = None,
     position_noise: float | None = None,
     source: str | os.PathLike[str] | None = None,
     return_analysis: bool = False,
 ) -> TaskProgram | tuple[TaskProgram, SegmentationAnalysis]:
     """Cut a demonstration into free and contact segments: a :class:`TaskProgram`.
 
-    The impedance ``f = c + K p`` is estimated over sliding windows; contact
-    is found by force hysteresis (``f_on > f_off``, minimum ``dwell``) and
-    each boundary is moved to the force onset / release; inside a contact,
-    the constrained directions are the right singular vectors of ``K`` with
-    a singular value ≥ ``constrained_ratio`` × the largest, aggregated over
-    the windows wholly inside the segment (friction-leaking stroke reversals
-    left out), their sign set against the mean contact force.
+    The free-space force (bias, drift) is measured on the recording's free
+    parts; contact is force hysteresis above it (``f_on > f_off``, minimum
+    ``dwell``) on a surface; each boundary goes to the local force onset /
+    release; inside a contact, the constrained directions come from the
+    sliding path, the friction-free push and the stiffness ``K``, stated with
+    their standard error and whether the data identify them.
 
     Parameters
     ----------
     demo : Demonstration or any object with ``t``, ``p``, ``f``
         Uniformly sampled (resample first).
+    settings : mapping, optional
+        Analysis settings (any subset of :func:`default_settings`; nested
+        ``impedance`` too). Unknown names are refused.
     window, model, derivative_window, derivative_order, position_noise
-        Impedance estimation (see :func:`segreplay.estimate_impedance`).
-    f_on, f_off : float, optional
-        Contact thresholds on ``|f − bias|``, N. Default ``f_on = max(10 σ_f,
-        0.1 F₉₅)`` (σ_f: free-space force noise, F₉₅: 95th percentile of the
-        force magnitude), ``f_off = f_on / 2``.
-    dwell : float
-        Minimum time in each contact state, s.
-    constrained_ratio : float
-        In (0, 1): singular-value fraction that counts as constrained.
-    min_segment : float
-        Shortest stretch of one set of constrained directions inside a contact, s.
-    onset_sigmas : float
-        Boundary refinement level in free-space force-noise σ (for a noisy
-        sensor, on a moving average of up to 20 ms; dips shorter than 5 ms
-        do not end a contact).
+        Impedance estimation (see :func:`segreplay.estimate_impedance`); they
+        override ``settings["impedance"]``.
+    f_on, f_off, dwell, constrained_ratio, min_segment, onset_sigmas, path_rate
+        Override the same settings (see :func:`default_settings`).
     force_bias : 3 floats, optional
-        Known sensor bias, N; default: estimated from the free samples.
-    path_rate : float
-        Rate of the stored paths and force profiles, Hz.
+        Known sensor bias, N; default: measured on the free parts.
     source : path, optional
         The demonstration file (or bag directory: its files' names and contents
         in name order): its SHA-256 and path go into ``program.source``.
@@ -184,7 +250,7 @@ def segment(
     Raises
     ------
     DataError
-        Bad or non-uniform data, bad parameters.
+        Bad or non-uniform data, bad settings.
 
     Examples
     --------
@@ -199,31 +265,29 @@ def segment(
     t = check_time(demo.t)
     p = check_rows(demo.p, "p", len(t), 3)
     f = check_rows(demo.f, "f", len(t), 3)
-    if model not in ("K", "KB", "KBM"):
+    if model is not None and model not in ("K", "KB", "KBM"):
         raise DataError(f'model: expected "K", "KB" or "KBM", got {model!r}', "model")
-    bias = None if force_bias is None else _triple(_vec3(list(force_bias), "force_bias"))
-    d, a = _core.segment(
-        t,
-        p,
-        f,
-        float(window),
-        model,
-        float(derivative_window),
-        int(derivative_order),
-        None if position_noise is None else float(position_noise),
-        None if f_on is None else float(f_on),
-        None if f_off is None else float(f_off),
-        float(dwell),
-        float(constrained_ratio),
-        float(min_segment),
-        float(onset_sigmas),
-        bias,
-        float(path_rate),
-    )
+    given = dict(settings or {})
+    args = locals()
+    for name in _LEGACY:
+        if args[name] is not None:
+            given[name] = float(args[name])
+    imp = {n: args[n] for n in _IMPEDANCE if args[n] is not None}
+    if imp:
+        given["impedance"] = _merge(dict(given.get("impedance") or {}), imp)
+    if force_bias is not None:
+        given["force_bias"] = _triple(_vec3(list(force_bias), "force_bias"))
+    try:
+        text = json.dumps(given, allow_nan=False)
+    except (TypeError, ValueError) as e:
+        raise DataError(f"settings: not JSON-able ({e})", "settings") from None
+    d, a = _core.segment(t, p, f, text)
     if source is not None:
         d["source"] = {"sha256": _sha256(source), "path": os.fspath(source)}
     program = TaskProgram.from_dict(d)
     if not return_analysis:
         return program
-    analysis = SegmentationAnalysis(t=t, **a)
+    keys = ("constraints", "bias_source", "free_space_force", "bias_drift", "contact_surfaces")
+    extras = {k: a.pop(k) for k in keys}
+    analysis = SegmentationAnalysis(t=t, **a, **extras)
     return program, analysis

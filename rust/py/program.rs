@@ -4,8 +4,7 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use segreplay::datasets::{contact_task, ContactTaskConfig, Plane};
-use segreplay::estimation::impedance::{ImpedanceConfig, Model};
-use segreplay::program::{analyze, Analysis, SegmentConfig};
+use segreplay::segmentation::{analyze, Analysis, AnalysisSettings};
 
 use crate::conv::{
     check_shape, data_error, demo_arrays, f64_array, flatten, flatten33, program_dict, to_numpy, IntoPyResult,
@@ -13,6 +12,34 @@ use crate::conv::{
 
 fn analysis_dict<'py>(py: Python<'py>, a: Analysis, n: usize) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
+    let constraints = PyList::empty(py);
+    for c in &a.constraints {
+        let d = PyDict::new(py);
+        d.set_item("identified", c.identified)?;
+        d.set_item("unidentified_reason", c.reason.clone())?;
+        d.set_item("normal_std_err_deg", c.normal_se_deg)?;
+        d.set_item("stiffness_interval", c.stiffness_interval.to_vec())?;
+        constraints.append(d)?;
+    }
+    out.set_item("constraints", constraints)?;
+    let surfaces = PyList::empty(py);
+    for (fit, tol) in &a.contact_surfaces {
+        let d = PyDict::new(py);
+        d.set_item("normal", fit.normal.to_vec())?;
+        d.set_item("normal_std_err_deg", fit.normal_se_deg)?;
+        d.set_item("level", fit.level)?;
+        d.set_item("band", fit.band)?;
+        d.set_item("penetration", fit.penetration)?;
+        d.set_item("tolerance", *tol)?;
+        d.set_item("pinned", fit.pinned)?;
+        d.set_item("sliding", fit.sliding)?;
+        d.set_item("friction", fit.friction)?;
+        surfaces.append(d)?;
+    }
+    out.set_item("contact_surfaces", surfaces)?;
+    out.set_item("bias_source", a.free_space.source.as_str())?;
+    out.set_item("free_space_force", to_numpy(py, flatten(&a.free_space.baseline), &[n, 3])?)?;
+    out.set_item("bias_drift", a.free_space.drift.to_vec())?;
     out.set_item("contact", to_numpy(py, a.contact, &[n])?)?;
     out.set_item("raw_contact", to_numpy(py, a.raw_contact, &[n])?)?;
     out.set_item("force_magnitude", to_numpy(py, a.force_magnitude, &[n])?)?;
@@ -23,53 +50,28 @@ fn analysis_dict<'py>(py: Python<'py>, a: Analysis, n: usize) -> PyResult<Bound<
     Ok(out)
 }
 
-/// Segmentation: `(program dict, analysis dict)`.
+/// Segmentation with the settings as JSON (any subset of the fields):
+/// `(program dict, analysis dict)`.
 #[pyfunction]
-#[pyo3(signature = (t, p, f, window, model, derivative_window, derivative_order, position_noise, f_on, f_off, dwell, constrained_ratio, min_segment, onset_sigmas, force_bias, path_rate))]
-#[allow(clippy::too_many_arguments)]
 fn segment<'py>(
     py: Python<'py>,
     t: &Bound<'py, PyAny>,
     p: &Bound<'py, PyAny>,
     f: &Bound<'py, PyAny>,
-    window: f64,
-    model: &str,
-    derivative_window: f64,
-    derivative_order: usize,
-    position_noise: Option<f64>,
-    f_on: Option<f64>,
-    f_off: Option<f64>,
-    dwell: f64,
-    constrained_ratio: f64,
-    min_segment: f64,
-    onset_sigmas: f64,
-    force_bias: Option<[f64; 3]>,
-    path_rate: f64,
+    settings: &str,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    let cfg = AnalysisSettings::from_json(settings).py(py)?;
     let (t, p, f) = demo_arrays(py, t, p, f)?;
     let n = t.shape[0];
-    let cfg = SegmentConfig {
-        impedance: ImpedanceConfig {
-            window,
-            model: Model::parse(model).py(py)?,
-            derivative_window,
-            derivative_order,
-            position_noise,
-            ..ImpedanceConfig::default()
-        },
-        f_on,
-        f_off,
-        dwell,
-        constrained_ratio,
-        min_segment,
-        onset_sigmas,
-        force_bias,
-        path_rate,
-        ..SegmentConfig::default()
-    };
     let (t_s, p_s, f_s): (&[f64], &[f64], &[f64]) = (&t.data, &p.data, &f.data);
     let (prog, analysis) = py.detach(|| analyze(t_s, p_s, f_s, &cfg)).py(py)?;
     Ok((program_dict(py, &prog)?, analysis_dict(py, analysis, n)?))
+}
+
+/// The default analysis settings, as JSON.
+#[pyfunction]
+fn analysis_settings_defaults() -> String {
+    AnalysisSettings::default().to_json()
 }
 
 /// The analytic wiping demonstration: a dict of arrays and truth.
@@ -161,5 +163,6 @@ fn synthetic_contact_task<'py>(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(segment, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis_settings_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(synthetic_contact_task, m)?)
 }

@@ -18,6 +18,7 @@ pub mod model;
 pub mod program;
 pub mod replay;
 pub mod rollout;
+pub mod segmentation;
 pub mod sim;
 mod uninit;
 

@@ -7,7 +7,7 @@
 mod contact_cases;
 use contact_cases::*;
 use segreplay::datasets::ContactTaskConfig;
-use segreplay::program::SegmentConfig;
+use segreplay::segmentation::AnalysisSettings;
 
 #[test]
 fn edge_has_two_constrained_directions() {
@@ -17,7 +17,7 @@ fn edge_has_two_constrained_directions() {
             seed,
             ..Default::default()
         };
-        let (demo, prog) = run(&cfg, &SegmentConfig::default());
+        let (demo, prog) = run(&cfg, &AnalysisSettings::default());
         let s = score(&cfg, &demo, &prog);
         assert_targets(&format!("edge seed {seed}"), &s);
         assert_eq!(s.n_constrained, [2], "seed {seed}: {s:?}");

@@ -7,7 +7,7 @@
 mod contact_cases;
 use contact_cases::*;
 use segreplay::datasets::{ContactTaskConfig, Plane};
-use segreplay::program::SegmentConfig;
+use segreplay::segmentation::AnalysisSettings;
 
 #[test]
 fn friction_tilts_the_force_not_the_normal() {
@@ -19,7 +19,7 @@ fn friction_tilts_the_force_not_the_normal() {
             seed: 4,
             ..Default::default()
         };
-        let (demo, prog) = run(&cfg, &SegmentConfig::default());
+        let (demo, prog) = run(&cfg, &AnalysisSettings::default());
         // Largest tilt of the true force off the normal while sliding fast.
         let n = plane.normal;
         let (a, b) = demo.contact_samples[0];
@@ -44,7 +44,7 @@ fn frictionless_normal_is_nearly_exact() {
         surfaces: vec![plane],
         ..Default::default()
     };
-    let (demo, prog) = run(&cfg, &SegmentConfig::default());
+    let (demo, prog) = run(&cfg, &AnalysisSettings::default());
     let s = score(&cfg, &demo, &prog);
     assert!(s.normal_error_deg < 0.2, "{s:?}");
 }

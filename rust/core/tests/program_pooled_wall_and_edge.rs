@@ -8,7 +8,7 @@
 //! normals within 2°, each stiffness within 25 %, and each edge direction
 //! carrying push (K is isotropic in the edge's plane, so the pair shares the
 //! push instead of leaving one direction without force).
-use segreplay::program::{segment, SegmentConfig};
+use segreplay::segmentation::{segment, AnalysisSettings};
 use segreplay::sim::environment::Surface;
 use segreplay::sim::teacher::{run_teacher, Scenario, TeacherConfig};
 
@@ -25,7 +25,7 @@ fn wall_and_edge_are_one_contact_with_the_true_constraint() {
     for scenario in [Scenario::Wall, Scenario::Edge] {
         for seed in 0..4 {
             let run = run_teacher(&TeacherConfig::new(scenario, seed)).unwrap();
-            let prog = segment(&run.t, &flat(&run.p), &flat(&run.f), &SegmentConfig::default()).unwrap();
+            let prog = segment(&run.t, &flat(&run.p), &flat(&run.f), &AnalysisSettings::default()).unwrap();
             let contacts: Vec<_> = prog.contact_segments().collect();
             let what = format!("{} seed {seed}", scenario.name());
             assert_eq!(contacts.len(), 1, "{what}: {:?}", prog.segments);

@@ -4,7 +4,7 @@
 mod contact_cases;
 use contact_cases::*;
 use segreplay::datasets::ContactTaskConfig;
-use segreplay::program::SegmentConfig;
+use segreplay::segmentation::AnalysisSettings;
 
 #[test]
 #[ignore]
@@ -82,7 +82,7 @@ fn report() {
     {
         for seed in 0..seeds() {
             let cfg = ContactTaskConfig { seed, ..cfg.clone() };
-            let (demo, prog) = run(&cfg, &SegmentConfig::default());
+            let (demo, prog) = run(&cfg, &AnalysisSettings::default());
             let s = score(&cfg, &demo, &prog);
             println!(
                 "{name:8} seed {seed}: segments {}/{} boundary {:5.1} ms normal {:.3} deg stiffness {:5.2} % dirs {:?}",

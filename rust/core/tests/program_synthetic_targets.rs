@@ -7,13 +7,14 @@
 mod contact_cases;
 use contact_cases::*;
 use segreplay::datasets::ContactTaskConfig;
-use segreplay::program::{ExitCondition, SegmentConfig, SegmentKind};
+use segreplay::program::{ExitCondition, SegmentKind};
+use segreplay::segmentation::AnalysisSettings;
 
 fn check(name: &str, seeds: std::ops::Range<u64>) {
     let cfg0 = cases().into_iter().find(|c| c.0 == name).unwrap().1;
     for seed in seeds {
         let cfg = ContactTaskConfig { seed, ..cfg0.clone() };
-        let (demo, prog) = run(&cfg, &SegmentConfig::default());
+        let (demo, prog) = run(&cfg, &AnalysisSettings::default());
         let s = score(&cfg, &demo, &prog);
         assert_targets(&format!("{name} seed {seed}"), &s);
         assert!(s.n_constrained.iter().all(|&c| c == 1), "{name}: {s:?}");
@@ -58,7 +59,7 @@ fn planar_motion_leaves_y_unexcited() {
 #[test]
 fn program_structure_and_exits() {
     let cfg = ContactTaskConfig::default();
-    let (_, prog) = run(&cfg, &SegmentConfig::default());
+    let (_, prog) = run(&cfg, &AnalysisSettings::default());
     let kinds: Vec<SegmentKind> = prog.segments.iter().map(|s| s.kind).collect();
     assert_eq!(kinds, [SegmentKind::Free, SegmentKind::Contact, SegmentKind::Free]);
     let n = prog.segments[1].contact.as_ref().unwrap().normal;

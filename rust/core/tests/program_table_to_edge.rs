@@ -12,7 +12,7 @@
 mod contact_cases;
 use contact_cases::*;
 use segreplay::datasets::ContactTaskConfig;
-use segreplay::program::SegmentConfig;
+use segreplay::segmentation::AnalysisSettings;
 
 #[test]
 fn slide_into_a_wall_gives_table_edge_table() {
@@ -23,7 +23,7 @@ fn slide_into_a_wall_gives_table_edge_table() {
             seed,
             ..Default::default()
         };
-        let (demo, prog) = run(&cfg, &SegmentConfig::default());
+        let (demo, prog) = run(&cfg, &AnalysisSettings::default());
         let s = score(&cfg, &demo, &prog);
         assert_eq!(s.n_constrained, [1, 2, 1], "seed {seed}: {s:?}");
         assert!(s.boundary_error_max_s <= 0.020, "seed {seed}: {s:?}");

@@ -4,7 +4,8 @@
 mod contact_cases;
 use contact_cases::*;
 use segreplay::datasets::ContactTaskConfig;
-use segreplay::program::{segment, ExitCondition, SegmentConfig, TaskProgram};
+use segreplay::program::{ExitCondition, TaskProgram};
+use segreplay::segmentation::{segment, AnalysisSettings};
 use segreplay::CoreError;
 
 fn program() -> TaskProgram {
@@ -13,7 +14,7 @@ fn program() -> TaskProgram {
             strokes: 2,
             ..Default::default()
         },
-        &SegmentConfig::default(),
+        &AnalysisSettings::default(),
     )
     .1
 }
@@ -113,7 +114,7 @@ fn bad_data_and_settings_are_refused() {
     });
     let p: Vec<f64> = demo.p.iter().flatten().copied().collect();
     let mut f: Vec<f64> = demo.f.iter().flatten().copied().collect();
-    let cfg = SegmentConfig::default();
+    let cfg = AnalysisSettings::default();
     f[3 * 100 + 2] = f64::NAN;
     let e = segment(&demo.t, &p, &f, &cfg).unwrap_err();
     assert!(
@@ -128,7 +129,7 @@ fn bad_data_and_settings_are_refused() {
     assert_eq!(field_of(segment(&t, &p, &f, &cfg).unwrap_err()), "t");
     for (bad, field) in [
         (
-            SegmentConfig {
+            AnalysisSettings {
                 f_on: Some(1.0),
                 f_off: Some(2.0),
                 ..Default::default()
@@ -136,21 +137,21 @@ fn bad_data_and_settings_are_refused() {
             "f_off",
         ),
         (
-            SegmentConfig {
+            AnalysisSettings {
                 constrained_ratio: 1.5,
                 ..Default::default()
             },
             "constrained_ratio",
         ),
         (
-            SegmentConfig {
+            AnalysisSettings {
                 path_rate: 0.0,
                 ..Default::default()
             },
             "path_rate",
         ),
         (
-            SegmentConfig {
+            AnalysisSettings {
                 dwell: f64::NAN,
                 ..Default::default()
             },
@@ -173,7 +174,7 @@ fn no_contact_is_one_free_segment() {
         .zip(&demo.f_true)
         .flat_map(|(x, y)| [x[0] - y[0], x[1] - y[1], x[2] - y[2]])
         .collect();
-    let prog = segment(&demo.t, &p, &f, &SegmentConfig::default()).unwrap();
+    let prog = segment(&demo.t, &p, &f, &AnalysisSettings::default()).unwrap();
     assert_eq!(
         prog.segments.len(),
         1,

@@ -8,7 +8,7 @@
 mod contact_cases;
 use contact_cases::*;
 use segreplay::datasets::{ContactTaskConfig, Plane};
-use segreplay::program::SegmentConfig;
+use segreplay::segmentation::AnalysisSettings;
 
 #[test]
 fn stiff_surface_light_push_is_flagged_not_identified() {
@@ -19,7 +19,7 @@ fn stiff_surface_light_push_is_flagged_not_identified() {
         seed: 7,
         ..Default::default()
     };
-    let (demo, prog) = run(&cfg, &SegmentConfig::default());
+    let (demo, prog) = run(&cfg, &AnalysisSettings::default());
     let s = score(&cfg, &demo, &prog);
     assert_eq!(s.n_contact_segments, 1, "{s:?}");
     assert!(s.boundary_error_max_s <= 0.020, "{s:?}");

@@ -29,7 +29,7 @@ use crate::error::{check_finite, CoreError, Result};
 use crate::linalg::svd3;
 
 /// Which terms of `f = c + K p + B p' + M p''` are fitted.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
 pub enum Model {
     /// `c + K p`.
     K,
@@ -65,7 +65,8 @@ impl Model {
 }
 
 /// Settings of [`estimate_impedance`].
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
+#[serde(default, deny_unknown_fields)]
 pub struct ImpedanceConfig {
     /// Estimation window, s.
     pub window: f64,

@@ -1,19 +1,11 @@
-//! Task programs: cutting a demonstration into free and contact segments
-//! ([`segment`]) and the program types the executor replays
-//! (DESIGN.md § Segmentation, § Task program).
+//! Task programs: the types an executor replays (DESIGN.md § Task program)
+//! and their validation. The segmentation that makes them from a
+//! demonstration is [`crate::segmentation`]; an executor that only replays
+//! programs does not pull in estimation.
 
-pub mod build;
-pub mod config;
-pub mod constraints;
-pub mod contact;
-pub mod path;
-pub mod pooled;
-pub mod segment;
 pub mod types;
 pub mod validate;
 
-pub use config::{Analysis, SegmentConfig};
-pub use segment::{analyze, segment};
 pub use types::{
     AnalysisParams, ContactData, ExitCondition, ForceProfile, Path, Segment, SegmentKind, Source, TaskProgram,
 };

@@ -4,7 +4,8 @@
 #![allow(dead_code)]
 
 use segreplay::datasets::{contact_task, ContactTask, ContactTaskConfig, Plane};
-use segreplay::program::{segment, SegmentConfig, SegmentKind, TaskProgram};
+use segreplay::program::{SegmentKind, TaskProgram};
+use segreplay::segmentation::{segment, AnalysisSettings};
 
 /// Scores of one segmentation against the truth.
 #[derive(Debug)]
@@ -41,7 +42,7 @@ pub fn edge() -> Vec<Plane> {
     vec![Plane::new([0.45, 0.0, 0.12], [0.0, 0.0, 1.0]), w]
 }
 
-pub fn run(cfg: &ContactTaskConfig, seg: &SegmentConfig) -> (ContactTask, TaskProgram) {
+pub fn run(cfg: &ContactTaskConfig, seg: &AnalysisSettings) -> (ContactTask, TaskProgram) {
     let demo = contact_task(cfg);
     let p: Vec<f64> = demo.p.iter().flatten().copied().collect();
     let f: Vec<f64> = demo.f.iter().flatten().copied().collect();

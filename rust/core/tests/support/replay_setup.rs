@@ -9,7 +9,8 @@ use nalgebra::Vector3;
 use segreplay::control::SafetyLimits;
 use segreplay::datasets::{contact_task, ContactTaskConfig, Plane};
 use segreplay::model::{ArmModel, JointVector};
-use segreplay::program::{segment, SegmentConfig, TaskProgram};
+use segreplay::program::TaskProgram;
+use segreplay::segmentation::{segment, AnalysisSettings};
 use segreplay::replay::{replay, start_pose, ReplayConfig, ReplayMode, ReplaySetup};
 use segreplay::rollout::Trace;
 use segreplay::sim::{Environment, MotorParams, Plant, PlantConfig, Surface};
@@ -24,7 +25,7 @@ pub fn demo_program(seed: u64) -> TaskProgram {
     };
     let demo = contact_task(&cfg);
     let flat = |v: &[[f64; 3]]| v.iter().flatten().copied().collect::<Vec<f64>>();
-    segment(&demo.t, &flat(&demo.p), &flat(&demo.f), &SegmentConfig::default()).unwrap()
+    segment(&demo.t, &flat(&demo.p), &flat(&demo.f), &AnalysisSettings::default()).unwrap()
 }
 
 /// A table through `(0.45, 0, dz)` tilted by `tilt_deg` about y, stiffness `k`.

@@ -2,7 +2,7 @@
 //! interpolates): every `step`-th sample, each the mean of the samples around
 //! it (a box pre-filter against aliasing), always including both ends.
 
-use super::types::{ForceProfile, Path};
+use crate::program::{ForceProfile, Path};
 
 /// The sample indices kept from `a..=b` with a stride of `step`: `a`, `a +
 /// step`, …, and `b`.

@@ -2,22 +2,18 @@
 //! segments, their exit conditions, and the refinement of a boundary
 //! between two contact segments (a change of the constrained set).
 
-use super::constraints::Constraint;
+use super::constraint::PartConstraint;
 use super::path::{decimate_force, decimate_path, tangential};
-use super::types::{ContactData, ExitCondition, Segment, SegmentKind};
-
-fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
+use super::vec::dot;
+use super::windows::Constraint;
+use crate::program::{ContactData, ExitCondition, Segment, SegmentKind};
 
 /// What the boundary refinement needs of the recording.
 pub struct RefineCtx<'a> {
     /// Positions, m.
     pub p: &'a [[f64; 3]],
-    /// Forces, N.
+    /// Forces with the free-space force removed, N.
     pub f: &'a [[f64; 3]],
-    /// Force bias, N.
-    pub bias: &'a [f64; 3],
     /// Estimation window, samples.
     pub window: usize,
 }
@@ -59,17 +55,17 @@ pub fn refine_internal(
     if k <= 0.0 {
         return guess;
     }
-    let push = |i: usize, n: &[f64; 3]| -(0..3).map(|a| (r.f[i][a] - r.bias[a]) * n[a]).sum::<f64>();
+    let push = |i: usize, n: &[f64; 3]| -dot(&r.f[i], n);
     let mut pushes: Vec<f64> = windows.iter().map(|&i| push(i, &n)).collect();
-    if super::contact::quantile(&mut pushes, 0.5) < 0.0 {
+    if super::detection::quantile(&mut pushes, 0.5) < 0.0 {
         n = n.map(|x| -x);
     }
     let along = |i: usize| dot(&r.p[i], &n);
     let mut loc: Vec<f64> = windows.iter().map(|&i| along(i) + push(i, &n) / k).collect();
-    let location = super::contact::quantile(&mut loc, 0.5);
+    let location = super::detection::quantile(&mut loc, 0.5);
     let depth = |i: usize| location - along(i);
     let mut depths: Vec<f64> = windows.iter().map(|&i| depth(i)).collect();
-    let half = 0.5 * super::contact::quantile(&mut depths, 0.5);
+    let half = 0.5 * super::detection::quantile(&mut depths, 0.5);
     if !(half.is_finite() && half > 0.0) {
         return guess;
     }
@@ -105,28 +101,20 @@ pub fn free_segment(t: &[f64], p: &[[f64; 3]], a: usize, b: usize, step: usize) 
     }
 }
 
-/// A contact segment over samples `a..=b` with its aggregated constraint
-/// (`None`: no usable window; the normal then comes from the mean force),
-/// `identified` when that came from identifiable windows.
-#[allow(clippy::too_many_arguments)]
+/// A contact segment over samples `a..=b` with its constraint; `f` the
+/// force with the free-space force removed.
 pub fn contact_segment(
     t: &[f64],
     p: &[[f64; 3]],
     f: &[[f64; 3]],
-    bias: &[f64; 3],
     (a, b): (usize, usize),
-    con: Option<Constraint>,
-    identified: bool,
+    con: &PartConstraint,
     step: usize,
 ) -> Segment {
     let len = (b - a + 1) as f64;
-    let mean_f: [f64; 3] = std::array::from_fn(|j| f[a..=b].iter().map(|x| x[j] - bias[j]).sum::<f64>() / len);
+    let mean_f: [f64; 3] = std::array::from_fn(|j| f[a..=b].iter().map(|x| x[j]).sum::<f64>() / len);
     let centre: [f64; 3] = std::array::from_fn(|j| p[a..=b].iter().map(|x| x[j]).sum::<f64>() / len);
-    let fnorm = dot(&mean_f, &mean_f).sqrt().max(f64::MIN_POSITIVE);
-    let (mut dirs, stiff, identified) = match con {
-        Some(con) => (con.directions, con.stiffness, identified),
-        None => (vec![mean_f.map(|x| -x / fnorm)], vec![0.0], false),
-    };
+    let mut dirs = con.directions.clone();
     // Out of the surface: against the mean contact force.
     for d in dirs.iter_mut() {
         if dot(d, &mean_f) > 0.0 {
@@ -137,14 +125,7 @@ pub fn contact_segment(
     }
     let normal = dirs[0];
     // The force pushed into each surface (along minus its direction).
-    let series: Vec<Vec<f64>> = dirs
-        .iter()
-        .map(|d| {
-            f.iter()
-                .map(|x| -((x[0] - bias[0]) * d[0] + (x[1] - bias[1]) * d[1] + (x[2] - bias[2]) * d[2]))
-                .collect()
-        })
-        .collect();
+    let series: Vec<Vec<f64>> = dirs.iter().map(|d| f.iter().map(|x| -dot(x, d)).collect()).collect();
     let path = decimate_path(t, p, a, b, step);
     let tangential_path = tangential(&path, &dirs, &centre);
     Segment {
@@ -154,10 +135,10 @@ pub fn contact_segment(
         exit: ExitCondition::PathEnd,
         contact: Some(ContactData {
             normal,
-            stiffness_estimate: stiff[0],
-            direction_stiffness: stiff,
+            stiffness_estimate: con.stiffness[0],
+            direction_stiffness: con.stiffness.clone(),
             constrained_directions: dirs,
-            identified,
+            identified: con.identified,
             force_profile: decimate_force(t, &series, a, b, step),
             tangential_path,
         }),

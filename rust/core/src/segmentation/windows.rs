@@ -7,7 +7,8 @@
 //! also leaks into `K`; those windows have a large first unconstrained
 //! singular value and are left out of the aggregate.
 
-use super::contact::quantile;
+use super::detection::quantile;
+use super::vec::mat_mul;
 use crate::linalg::{svd3, Svd3};
 
 /// Per-window singular values (descending) and right singular vectors (rows).
@@ -213,8 +214,4 @@ pub fn aggregate(svds: &[Option<WindowSvd>], k: &[[[f64; 3]; 3]], idx: &[usize],
         stiffness,
         windows_used: cand.len(),
     })
-}
-
-fn mat_mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
 }

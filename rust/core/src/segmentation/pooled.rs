@@ -33,20 +33,19 @@
 //! 29–63° off). It is kept only where the data pin its tilt (see `pinned`);
 //! otherwise the normal is the push direction, not identified.
 
-use super::constraints::Constraint;
+use super::vec::{dot, mat_mul, matvec_t, projector, quad, M3};
+use super::windows::Constraint;
 use crate::linalg::svd3;
 use nalgebra::DMatrix;
 
-/// The recording as the pooled fit needs it (bias-free force not yet formed).
-pub struct Recording<'a> {
+/// The recording as the pooled fit needs it.
+pub struct PoolInput<'a> {
     /// Smoothed positions, m.
     pub p: &'a [[f64; 3]],
     /// Velocities, m/s.
     pub v: &'a [[f64; 3]],
-    /// Forces, N.
+    /// Forces with the free-space force removed, N.
     pub f: &'a [[f64; 3]],
-    /// Force bias, N.
-    pub bias: &'a [f64; 3],
     /// The directions the recording moved in (the fit's regressors).
     pub excited: &'a [[f64; 3]],
     /// Position noise σ per base axis, m.
@@ -58,7 +57,7 @@ pub struct PoolSettings {
     /// A direction is constrained when its stiffness is at least this
     /// fraction of the largest.
     pub ratio: f64,
-    /// Push share of [`SegmentConfig::push_share`](super::SegmentConfig::push_share).
+    /// Push share of [`AnalysisSettings::push_share`](super::AnalysisSettings::push_share).
     pub push_share: f64,
     /// A constrained direction must have moved this many noise σ.
     pub snr: f64,
@@ -66,6 +65,16 @@ pub struct PoolSettings {
     pub margin: usize,
     /// Samples per independent residual (the smoothing window).
     pub correlation: usize,
+    /// Sliding: faster than this, m/s ([`AnalysisSettings::slide_speed_min`](super::AnalysisSettings::slide_speed_min)).
+    pub slide_speed_min: f64,
+    /// … and than this fraction of the 90th-percentile speed.
+    pub slide_speed_fraction: f64,
+    /// … and across the force: `|v̂·ĝ| ≤` this.
+    pub slide_across_max: f64,
+    /// Largest tilt of a press's normal the data may leave uncertain, rad.
+    pub tilt_tolerance: f64,
+    /// Standard errors of a significant test.
+    pub significance: f64,
 }
 
 /// A segment's pooled constraint.
@@ -81,39 +90,53 @@ pub struct Pooled {
     pub conclusive: bool,
     /// The samples that entered the fit.
     pub samples: Vec<usize>,
+    /// The fit's error model, for the stiffness and tilt of any direction.
+    pub errors: FitErrors,
 }
 
-/// Largest tilt of a press's normal (from the stiffness) that the data may
-/// leave uncertain, rad (3 standard errors); the agreement of segments is 5°.
-const PRESS_TILT: f64 = 5.0 * std::f64::consts::PI / 180.0;
-
-/// `Aᵀ x`.
-fn matvec_t(a: &M3, x: &[f64; 3]) -> [f64; 3] {
-    std::array::from_fn(|j| (0..3).map(|i| a[i][j] * x[i]).sum())
+/// The pooled fit's stiffness and what its residuals say of its precision.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FitErrors {
+    /// The fitted stiffness `K`, N/m.
+    pub k: M3,
+    /// Residual force covariance, N².
+    pub resid: M3,
+    /// `C_pp⁺` on the excited span, 1/m².
+    pub pinv: M3,
+    /// Independent samples (samples over the correlation length).
+    pub n_eff: f64,
 }
 
-fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+impl FitErrors {
+    /// `dᵀ K d`, N/m.
+    pub fn stiffness(&self, d: &[f64; 3]) -> f64 {
+        quad(&self.k, d)
+    }
+
+    /// Standard error of `dᵀ K d`, N/m.
+    pub fn stiffness_se(&self, d: &[f64; 3]) -> f64 {
+        (quad(&self.resid, d).max(0.0) * quad(&self.pinv, d).max(0.0) / self.n_eff).sqrt()
+    }
+
+    /// Standard error of the tilt of the normal `d` from the stiffness
+    /// (`|dᵀ K t| / dᵀ K d` across it), rad.
+    pub fn tilt_se(&self, d: &[f64; 3]) -> f64 {
+        let across: M3 = std::array::from_fn(|a| std::array::from_fn(|b| f64::from(a == b) - d[a] * d[b]));
+        let widest = svd3(&mat_mul(&mat_mul(&across, &self.pinv), &across)).s[0].max(0.0);
+        let kd = quad(&self.k, d);
+        if kd <= 0.0 {
+            return std::f64::consts::FRAC_PI_2;
+        }
+        ((quad(&self.resid, d).max(0.0) * widest / self.n_eff).sqrt() / kd).atan()
+    }
 }
 
-type M3 = [[f64; 3]; 3];
 
-fn mat_mul(a: &M3, b: &M3) -> M3 {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
-}
-
-fn quad(m: &M3, d: &[f64; 3]) -> f64 {
-    (0..3).map(|a| d[a] * (0..3).map(|b| m[a][b] * d[b]).sum::<f64>()).sum()
-}
-
-fn projector(e: &[[f64; 3]]) -> M3 {
-    std::array::from_fn(|a| std::array::from_fn(|b| e.iter().map(|d| d[a] * d[b]).sum()))
-}
 
 /// The samples of `a..=b` (less the margin) that enter the fit, each with
 /// its force `g` (bias removed; friction removed when sliding).
 fn samples(
-    r: &Recording,
+    r: &PoolInput,
     (a, b): (usize, usize),
     s: &PoolSettings,
     allow_sliding: bool,
@@ -123,19 +146,19 @@ fn samples(
     } else {
         (a, b)
     };
-    let g = |i: usize| -> [f64; 3] { std::array::from_fn(|c| r.f[i][c] - r.bias[c]) };
+    let g = |i: usize| -> [f64; 3] { r.f[i] };
     let speed = |i: usize| dot(&r.v[i], &r.v[i]).sqrt();
     let mut speeds: Vec<f64> = (lo..=hi).map(speed).collect();
-    let fast = super::contact::quantile(&mut speeds, 0.9);
+    let fast = super::detection::quantile(&mut speeds, 0.9);
     // Sliding: well above the stick speed (1 cm/s, far above the velocity
     // noise of a smoothed position) and at a fair fraction of the stroke
     // speed, tangentially (|v̂·ĝ| ≤ 0.5; friction alone tilts by ≤ atan μ).
-    let slide_min = (0.3 * fast).max(0.01);
+    let slide_min = (s.slide_speed_fraction * fast).max(s.slide_speed_min);
     let sliding: Vec<usize> = (lo..=hi)
         .filter(|&i| {
             let (sp, gi) = (speed(i), g(i));
             let gn = dot(&gi, &gi).sqrt();
-            sp >= slide_min && gn > 0.0 && dot(&r.v[i], &gi).abs() <= 0.5 * sp * gn
+            sp >= slide_min && gn > 0.0 && dot(&r.v[i], &gi).abs() <= s.slide_across_max * sp * gn
         })
         .collect();
     if allow_sliding && sliding.len() >= 4 * s.correlation.max(1) {
@@ -175,7 +198,7 @@ fn local_excitation(cpp: &M3, noise: &dyn Fn(&[f64; 3]) -> f64, snr: f64) -> Vec
 
 /// The constraint of the span `a..=b` from one fit over it (module docs).
 /// `None` when too few samples or no excited direction.
-pub fn pooled_constraint(r: &Recording, span: (usize, usize), s: &PoolSettings) -> Option<Pooled> {
+pub fn pooled_constraint(r: &PoolInput, span: (usize, usize), s: &PoolSettings) -> Option<Pooled> {
     let fit = pooled_fit(r, span, s, true);
     // A press with a wobble: the sliding samples may not move along the
     // push (the tool moves into the surface while it sticks); then all
@@ -194,7 +217,7 @@ struct Fit {
     push_excited: bool,
 }
 
-fn pooled_fit(r: &Recording, span: (usize, usize), s: &PoolSettings, allow_sliding: bool) -> Option<Fit> {
+fn pooled_fit(r: &PoolInput, span: (usize, usize), s: &PoolSettings, allow_sliding: bool) -> Option<Fit> {
     let (idx, g, sliding) = samples(r, span, s, allow_sliding);
     let n = idx.len();
     if r.excited.is_empty() || n < 5.max(2 * s.correlation) {
@@ -279,21 +302,21 @@ fn pooled_fit(r: &Recording, span: (usize, usize), s: &PoolSettings, allow_slidi
     // A press's normal d from the stiffness is kept only when it is
     // physical (stiff, within 45° of the push: μ ≤ 1) and pinned: its tilt
     // toward the least-excited direction across it, |dᵀK t| / dᵀK d, has a
-    // standard error below a third of PRESS_TILT; a wobble of a few µm
+    // standard error below 1/significance of the tilt tolerance; a wobble of a few µm
     // (near the position noise) leaves it to chance and to the creep
-    // friction. With a single excited direction, within PRESS_TILT of the push.
+    // friction. With a single excited direction, within the tilt tolerance of the push.
     let pinned = |d: &[f64; 3]| -> bool {
         let kd = quad(&k, d);
         if nr == 1 {
             // One excited direction: K d' ∝ its column for every d' across,
             // so the normal is that direction by construction, and nothing
             // across it is tested. Kept only if the push agrees with it.
-            return kd > 0.0 && dot(d, &u).abs() >= PRESS_TILT.cos();
+            return kd > 0.0 && dot(d, &u).abs() >= s.tilt_tolerance.cos();
         }
         let across: M3 = std::array::from_fn(|a| std::array::from_fn(|b| f64::from(a == b) - d[a] * d[b]));
         let widest = svd3(&mat_mul(&mat_mul(&across, &pinv3), &across)).s[0].max(0.0);
         let se = (quad(&resid, d).max(0.0) * widest / n_eff).sqrt();
-        kd > 0.0 && dot(d, &u).abs() >= std::f64::consts::FRAC_1_SQRT_2 && 3.0 * se <= PRESS_TILT.tan() * kd
+        kd > 0.0 && dot(d, &u).abs() >= std::f64::consts::FRAC_1_SQRT_2 && s.significance * se <= s.tilt_tolerance.tan() * kd
     };
     let mut soft_shown = true; // the direction after the accepted ones is confidently soft
     for c in (1..=nr.min(3)).rev() {
@@ -319,7 +342,7 @@ fn pooled_fit(r: &Recording, span: (usize, usize), s: &PoolSettings, allow_slidi
             // evenly, ±45° about the force in it, so that each carries push.
             let spread = stiff.iter().fold(0.0f64, |m, &x| m.max(top - x));
             let err = dirs.iter().map(&std_err).fold(0.0f64, f64::max);
-            let dirs = if c == 2 && spread < (3.0 * err).max(0.1 * top) {
+            let dirs = if c == 2 && spread < (s.significance * err).max(0.1 * top) {
                 even_pair(&dirs, &u)
             } else {
                 dirs
@@ -339,6 +362,12 @@ fn pooled_fit(r: &Recording, span: (usize, usize), s: &PoolSettings, allow_slidi
                     // the recording excited (it cannot test them).
                     conclusive: soft_shown && sliding && nr >= r.excited.len(),
                     samples: idx,
+                    errors: FitErrors {
+                        k,
+                        resid,
+                        pinv: pinv3,
+                        n_eff,
+                    },
                 },
                 sliding,
                 push_excited,
@@ -348,7 +377,7 @@ fn pooled_fit(r: &Recording, span: (usize, usize), s: &PoolSettings, allow_slidi
         let weakest = (0..c).min_by(|&x, &y| stiff[x].total_cmp(&stiff[y])).unwrap_or(0);
         let w = &dirs[weakest];
         let top1 = quad(&k, &candidate(1)[0]).max(0.0);
-        soft_shown = stiff[weakest] + 3.0 * std_err(w) < s.ratio * top1 || !pushes;
+        soft_shown = stiff[weakest] + s.significance * std_err(w) < s.ratio * top1 || !pushes;
     }
     None
 }
