@@ -79,35 +79,27 @@ def test_inspect_npz_lists_arrays(tmp_path: Path, capsys: pytest.CaptureFixture[
 
 
 def test_inspect_program_and_environment(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    program = {
-        "format": "segreplay.program",
-        "version": 1,
-        "segments": [
-            {"kind": "free", "t_start": 0.0, "t_end": 1.0},
-            {
-                "kind": "contact",
-                "t_start": 1.0,
-                "t_end": 2.5,
-                "normal": [0.0, 0.0, 1.0],
-                "constrained_directions": [[0.0, 0.0, 1.0]],
-                "stiffness_estimate": 20000.0,
-            },
-            {"kind": "free", "t_start": 2.5, "t_end": 3.0},
-        ],
-        "parameters": {"f_on": 2.0},
-    }
-    (tmp_path / "program.json").write_text(json.dumps(program))
+    program = sr.segment(sr.datasets.synthetic_contact_task(seed=0, strokes=2, rate=200.0))
+    program.save(tmp_path / "program.json")
     code, out, _ = run(capsys, "inspect", str(tmp_path / "program.json"))
     assert code == 0
     assert "segment kinds" in out and "free 2, contact 1" in out
-    assert "contact" in out and "2e+04" in out and "[0, 0, 1]" in out
+    assert "contact" in out and f"{program.segments[1].stiffness_estimate:.4g}" in out
     code, out, _ = run(capsys, "inspect", "--json", str(tmp_path / "program.json"))
     d = json.loads(out)
-    assert d["segments"] == 3 and d["t_end"] == 3.0 and d["other_keys"] == ["parameters"]
+    assert d["segments"] == 3 and d["t_end"] == program.segments[-1].t_end
+    assert d["segment_table"][1]["stiffness_estimate"] == program.segments[1].stiffness_estimate
     env = {"surfaces": [{"shape": "plane", "point": [0, 0, 0], "normal": [0, 0, 1], "stiffness": 2e4}]}
     (tmp_path / "env.json").write_text(json.dumps(env))
     code, out, _ = run(capsys, "inspect", "--json", str(tmp_path / "env.json"))
     assert code == 0 and json.loads(out)["surfaces"] == 1
+    # What the replay would refuse, inspect refuses too, naming the field.
+    (tmp_path / "bad.json").write_text(
+        json.dumps({"format": "segreplay.program", "version": 1, "segments": []})
+    )
+    code, out, err = run(capsys, "inspect", str(tmp_path / "bad.json"))
+    assert code == 1 and out == ""
+    assert_one_error_line(err, "bad.json: start_pose: missing field")
 
 
 def test_inspect_bag(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

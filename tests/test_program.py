@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 import segreplay as sr
 from segreplay.datasets import synthetic_contact_task
-from segreplay.program import SCHEMA_KEYS, TaskProgram
+from segreplay.program import TaskProgram
 
 
 def _angle_deg(a: Any, b: Any) -> float:
@@ -114,12 +114,19 @@ def test_save_load_round_trips_exactly(tmp_path: Path, table: tuple[sr.Demonstra
     assert path.read_bytes() == path2.read_bytes()
     data = json.loads(path.read_text())
     assert data["format"] == "segreplay.program" and data["version"] == 1
-    assert tuple(data) == SCHEMA_KEYS["program"]
-    assert tuple(data["analysis"]) == SCHEMA_KEYS["analysis"]
+    assert tuple(data) == ("format", "version", "start_pose", "source", "analysis", "segments")
     kinds = [s["kind"] for s in data["segments"]]
     assert kinds == ["free", "contact", "free"]
-    assert tuple(data["segments"][1]) == SCHEMA_KEYS["segment (contact)"]
-    assert tuple(data["segments"][0]) == SCHEMA_KEYS["segment (free)"]
+    head = ("kind", "t_start", "t_end", "path", "exit")
+    assert tuple(data["segments"][0]) == head
+    assert tuple(data["segments"][1]) == (
+        *head,
+        *("normal", "constrained_directions", "stiffness_estimate", "direction_stiffness"),
+        *("identified", "force_profile", "tangential_path"),
+    )
+    # The views are read-only.
+    with pytest.raises(ValueError):
+        back.segments[1].path.p[0, 0] = 1.0
 
 
 def test_source_hash(tmp_path: Path) -> None:
@@ -164,12 +171,14 @@ _DELETE = object()
         ("segments.1.kind", "sliding", "segments[1].kind"),
         ("segments.1.t_end", 0.0, "segments[1].t_end"),
         ("segments.0.extra", 1, "segments[0].extra"),
+        ("segments.1.stifness_estimate", 1.0, "segments[1].stifness_estimate"),
+        ("segments.1.force_profile.extra", 1.0, "segments[1].force_profile.extra"),
+        ("analysis.wndow", 0.3, "analysis.wndow"),
         ("segments.0.exit.type", "never", "segments[0].exit.type"),
         ("segments.0.path.t.2", 0.0, "segments[0].path.t"),
         ("segments.1.identified", 1, "segments[1].identified"),
-        ("segments.1.force_profile.directions", _DELETE, "segments[1].force_profile.directions"),
         ("segments.1.force_profile.directions", [], "segments[1].force_profile.directions"),
-        ("segments.1.force_profile.directions.0.2", -1.0, "segments[1].force_profile.directions[0][2]"),
+        ("segments.1.force_profile.directions.0.2", -1.0, "segments[1].force_profile.directions[0]"),
         ("segments.1.force_profile.directions.0.2", 1e9, "segments[1].force_profile.directions[0]"),
         ("segments.1.force_profile.directions.0", [1.0], "segments[1].force_profile.directions[0]"),
         ("analysis.f_off", 1e9, "analysis.f_off"),
@@ -209,19 +218,32 @@ def test_nan_in_json_is_named(tmp_path: Path, table: tuple[sr.Demonstration, Tas
         TaskProgram.load(bad)
 
 
-def test_failed_save_leaves_no_file(tmp_path: Path, table: tuple[sr.Demonstration, TaskProgram]) -> None:
+def test_a_program_cannot_hold_a_nan(tmp_path: Path, table: tuple[sr.Demonstration, TaskProgram]) -> None:
+    """The core refuses non-finite numbers when it parses, so no view of one exists to be saved."""
     _, prog = table
-    seg = prog.contact_segments[0]
-    broken = TaskProgram(
-        segments=(*prog.segments[:1], type(seg)(**{**seg.__dict__, "stiffness_estimate": float("nan")})),
-        analysis=prog.analysis,
-        source=prog.source,
-        start_pose=prog.start_pose,
-    )
-    target = tmp_path / "p.json"
-    with pytest.raises(sr.DataError):
-        broken.save(target)
-    assert list(tmp_path.iterdir()) == []
+    d = prog.to_dict()
+    d["segments"][1]["stiffness_estimate"] = float("nan")
+    with pytest.raises(sr.DataError, match="non-finite"):
+        TaskProgram.from_dict(d)
+    text = json.dumps(prog.to_dict()).replace('"identified": true', '"identified": NaN', 1)
+    (tmp_path / "nan.json").write_text(text)
+    with pytest.raises(sr.DataError, match="non-finite number NaN"):
+        TaskProgram.load(tmp_path / "nan.json")
+
+
+def test_an_old_program_without_per_direction_profiles_is_read(
+    tmp_path: Path, table: tuple[sr.Demonstration, TaskProgram]
+) -> None:
+    """Version-1 programs written before 859963f have ``force_profile`` without ``directions``:
+    each constrained direction is given the normal's profile."""
+    _, prog = table
+    d = prog.to_dict()
+    for s in d["segments"]:
+        if s["kind"] == "contact":
+            del s["force_profile"]["directions"]
+    old = tmp_path / "old.json"
+    old.write_text(json.dumps(d))
+    assert TaskProgram.load(old) == prog
 
 
 def test_segment_refuses_bad_input() -> None:

@@ -1,11 +1,12 @@
 """Malformed programs never crash: a program dict with any one value replaced
 or key removed is either refused with a DataError (naming the field) or
-accepted as a valid program, by the Python loader and by the Rust binding
-the replay uses (a Rust panic would surface as a BaseException)."""
+accepted as a valid program, by the loader (the core's parser) and, once
+accepted, by the replay (a Rust panic would surface as a BaseException)."""
 
 from __future__ import annotations
 
 import copy
+import json
 from collections.abc import Iterator
 from functools import cache
 from typing import Any
@@ -14,8 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import segreplay as sr
-from segreplay import _core, datasets
-from segreplay.execution import default_environment
+from segreplay import _core, datasets, sim
 
 
 @cache
@@ -77,6 +77,8 @@ def test_the_loader_refuses_or_accepts(which: int, value: Any, delete: bool) -> 
 def test_the_binding_refuses_or_runs(which: int, value: Any, delete: bool) -> None:
     d, path = _mutate(_base(), which, value, delete)
     try:
-        _core.replay_program(d, "planar2", default_environment(), False, 5.0, 0.05, 3e-6, 0.0, 0, None, {})
-    except (sr.DataError, TypeError) as e:
+        program = _core.Program.from_json(json.dumps(d))
+        env = sim.Environment()._env
+        _core.replay_program(program, "planar2", env, False, 5.0, 0.05, 3e-6, 0.0, 0, None, {})
+    except sr.DataError as e:
         assert "\n" not in str(e), path

@@ -117,9 +117,11 @@ def test_replay_is_deterministic(program: sr.TaskProgram, nominal: sr.ReplayTrac
 def test_bad_input_is_a_data_error(program: sr.TaskProgram, tmp_path: Path) -> None:
     with pytest.raises(sr.DataError, match="arm"):
         sr.replay(program, arm="scara")  # type: ignore[arg-type]
-    with pytest.raises(sr.DataError, match="surfaces"):
+    with pytest.raises(sr.DataError, match="planes: unknown field"):
         sr.replay(program, env={"planes": []})
-    with pytest.raises(sr.DataError, match=r"surfaces\[0\]: unknown keys"):
+    with pytest.raises(
+        sr.DataError, match=r"surfaces\[0\]\.stifness: unknown field \(did you mean stiffness\?\)"
+    ):
         sr.replay(program, env={"surfaces": [{"shape": "plane", "stifness": 1.0}]})
     bad = default_environment()
     bad["surfaces"][0]["stiffness"] = -1.0
@@ -132,7 +134,7 @@ def test_bad_input_is_a_data_error(program: sr.TaskProgram, tmp_path: Path) -> N
     with pytest.raises(sr.DataError, match="baseline"):
         sr.replay(program, baseline="record")  # type: ignore[arg-type]
     (tmp_path / "env.json").write_text("{not json", encoding="utf-8")
-    with pytest.raises(sr.DataError, match="invalid JSON"):
+    with pytest.raises(sr.DataError, match="not valid JSON"):
         sr.replay(program, env=tmp_path / "env.json")
     (tmp_path / "junk.npz").write_bytes(b"PK\x03\x04 truncated")
     with pytest.raises(sr.DataError):

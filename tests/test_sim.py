@@ -139,8 +139,6 @@ def test_safety_stop_ends_the_run_with_its_reason() -> None:
         ({"q0": (0.1, 0.2, 0.3)}, "q0"),
         ({"arm": sim.Arm(motors=sim.Motor(stiffness=-1.0))}, "motors[0].stiffness"),
         ({"arm": sim.Arm(motors=sim.Motor(coulomb=1.0, stiction=0.5))}, "motors[0].stiction"),
-        ({"env": sim.Environment((sim.Plane(normal=(0.0, 0.0, 2.0)),))}, "surfaces[0].normal"),
-        ({"env": sim.Environment((sim.Plane(stiffness=0.0),))}, "surfaces[0].stiffness"),
         ({"controller": sim.Controller(b0_ratio=1.5)}, "b0_ratio"),
         ({"controller": sim.Controller(stiffness=(-1.0, 0.0, 0.0))}, "stiffness"),
         ({"controller": sim.Controller(frame=((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, -1.0)))}, "frame"),
@@ -165,6 +163,21 @@ def test_bad_input_raises_data_error_naming_the_field(kwargs: dict[str, object],
     assert info.value.field.endswith(field), (info.value.field, str(info.value))
 
 
+@pytest.mark.parametrize(
+    ("plane", "field"),
+    [
+        ({"normal": (0.0, 0.0, 2.0)}, "surfaces[0].normal"),
+        ({"stiffness": 0.0}, "surfaces[0].stiffness"),
+        ({"damping": -1.0}, "surfaces[0].damping"),
+        ({"friction": float("nan")}, "environment"),
+    ],
+)
+def test_a_bad_surface_is_refused_when_the_environment_is_made(plane: dict[str, float], field: str) -> None:
+    with pytest.raises(sr.DataError) as info:
+        sim.Environment((sim.Plane(**plane),))  # type: ignore[arg-type]
+    assert info.value.field == field, str(info.value)
+
+
 def test_bad_arm_name() -> None:
     with pytest.raises(sr.DataError, match="planar2"):
         sim.Arm("scara")  # type: ignore[arg-type]
@@ -181,15 +194,19 @@ def test_environment_json_round_trip(tmp_path: Path) -> None:
     path = tmp_path / "env.json"
     env.save(path)
     assert sim.Environment.load(path) == env
-    doc = '{"surfaces": [{"shape": "plane", "point": [0, 0, 0.02], "normal": [0, 0, 1], "stiffness": 1e4}]}'
+    doc = '{"surfaces": [{"point": [0, 0, 0.02], "normal": [0, 0, 1], "stiffness": 1e4}]}'
     parsed = sim.Environment.from_json(doc)
-    assert parsed.surfaces[0].point == (0.0, 0.0, 0.02) and parsed.surfaces[0].damping == 50.0
+    assert parsed.surfaces[0].point == (0.0, 0.0, 0.02)
+    assert parsed.surfaces[0].damping == sim.DEFAULTS["table"]["damping"] == 50.0
+    assert parsed.surfaces[0].shape == "plane"
+    plane = '"point": [0, 0, 0], "normal": [0, 0, 1]'
     for bad, field in [
         ("{", "environment"),
         ('{"surfaces": 3}', "surfaces"),
         ('{"surfaces": [{"shape": "box"}]}', "surfaces[0].shape"),
-        ('{"surfaces": [{"stiffness": "hard"}]}', "surfaces[0].stiffness"),
-        ('{"surfaces": [{"colour": 1}]}', "surfaces[0]"),
+        ('{"surfaces": [{' + plane + ', "stiffness": "hard"}]}', "surfaces[0]"),
+        ('{"surfaces": [{' + plane + ', "colour": 1}]}', "surfaces[0].colour"),
+        ('{"surfaces": [{"point": [0, 0, 0]}]}', "surfaces[0].normal"),
     ]:
         with pytest.raises(sr.DataError) as info:
             sim.Environment.from_json(bad)

@@ -1,11 +1,29 @@
 # Type stubs of the compiled module segreplay._core (checked by mypy.stubtest).
-from typing import Any
+from typing import Any, final
 
 import numpy as np
 from numpy.typing import NDArray
 
 __version__: str
+PROGRAM_FORMAT: str
+PROGRAM_VERSION: int
 
+@final
+class Program:
+    @staticmethod
+    def from_json(text: str) -> Program: ...
+    def to_json(self) -> str: ...
+    def with_source(self, sha256: str | None, path: str | None) -> Program: ...
+
+@final
+class Environment:
+    @staticmethod
+    def from_json(text: str) -> Environment: ...
+    def to_json(self) -> str: ...
+
+def program_schema() -> str: ...
+def environment_schema() -> str: ...
+def defaults() -> dict[str, Any]: ...
 def svd3(a: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
 def rolling_wls(
     phi: NDArray[np.float64],
@@ -44,7 +62,7 @@ def segment(
     onset_sigmas: float,
     force_bias: tuple[float, float, float] | None,
     path_rate: float,
-) -> tuple[dict[str, Any], dict[str, NDArray[Any]]]: ...
+) -> tuple[Program, dict[str, NDArray[Any]]]: ...
 def synthetic_contact_task(
     points: NDArray[np.float64],
     normals: NDArray[np.float64],
@@ -67,9 +85,9 @@ def synthetic_contact_task(
     slide_into_second: bool,
 ) -> dict[str, Any]: ...
 def replay_program(
-    program: dict[str, Any],
+    program: Program,
     arm: str,
-    env: dict[str, Any],
+    env: Environment,
     rigid: bool,
     feedback_ratio: float,
     force_noise: float,
@@ -95,7 +113,7 @@ def sim_run(
     arm: str,
     rigid: bool,
     motors: NDArray[np.float64],
-    surfaces: NDArray[np.float64],
+    env: Environment,
     stiffness: NDArray[np.float64],
     damping: NDArray[np.float64] | None,
     frame: NDArray[np.float64],

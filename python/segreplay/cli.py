@@ -27,7 +27,7 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from . import __version__
+from . import __version__, _core
 from .cli_options import (
     Handler,
     add_bag_arguments,
@@ -76,6 +76,26 @@ def _inspect(args: argparse.Namespace) -> int:
     return 0
 
 
+def _register_schema(sub: Any) -> None:
+    p = sub.add_parser(
+        "schema",
+        help="print the JSON Schema of the program or environment file format",
+        description=(
+            "Print the JSON Schema (draft 2020-12) of a file format on stdout, generated from the "
+            "format's one definition in the core: 'program' (program.json, as analyze writes and "
+            "replay reads it) or 'environment' (--env). Other tools can validate files with it."
+        ),
+    )
+    p.add_argument("format", choices=("program", "environment"), help="which file format")
+    p.set_defaults(handler=_schema)
+
+
+def _schema(args: argparse.Namespace) -> int:
+    text = _core.program_schema() if args.format == "program" else _core.environment_schema()
+    sys.stdout.write(text)
+    return 0
+
+
 # Subcommands in the order ``--help`` lists them (the main job first; the
 # analysis and replay commands live in :mod:`segreplay.commands`).
 COMMANDS: tuple[Callable[[Any], None], ...] = (
@@ -83,6 +103,7 @@ COMMANDS: tuple[Callable[[Any], None], ...] = (
     register_analyze,
     register_replay,
     _register_inspect,
+    _register_schema,
 )
 
 

@@ -13,12 +13,13 @@ from .cli_options import add_input_arguments, load_input, output_path
 from .demonstration import Demonstration
 from .errors import DataError
 from .estimation import estimate_impedance
-from .execution import ReplayTrace, evaluate, replay
+from .execution import DEFAULT_DAMPING, DEFAULT_FRICTION, DEFAULT_STIFFNESS, ReplayTrace, evaluate, replay
 from .figures import plot_demonstration, plot_replay, plot_stiffness, plot_timeline, spans_of
 from .program import TaskProgram
 from .progress import stage
 from .scoring import segmentation_scores
 from .segmentation import segment
+from .sim import DEFAULTS, Environment
 
 __all__ = ["register_analyze", "register_demo", "register_replay", "write_figures", "write_json"]
 
@@ -138,14 +139,20 @@ def register_replay(sub: Any) -> None:
     p.add_argument(
         "--env",
         metavar="JSON",
-        help="the replay environment (default: the demonstrated one, from the program)",
+        help=(
+            "the replay environment ('segreplay schema environment'; a surface's stiffness, damping "
+            f"and friction default to {DEFAULT_STIFFNESS:g} N/m, {DEFAULT_DAMPING:g} N·s/m, "
+            f"μ {DEFAULT_FRICTION:g}). Default: the demonstrated one, from the program (a plane per "
+            f"constrained direction, with the estimated stiffness, {DEFAULT_STIFFNESS:g} N/m where "
+            f"not identified, {DEFAULT_DAMPING:g} N·s/m and μ {DEFAULT_FRICTION:g})"
+        ),
     )
-    arms = ("auto", "planar2", "spatial3")
+    presets = tuple(DEFAULTS["arms"])
     p.add_argument(
         "--arm",
-        choices=arms,
+        choices=("auto", *presets),
         default="auto",
-        help="the arm (default auto: planar2 for a demo in the X-Z plane)",
+        help=f"the arm (default auto: {presets[0]} for a demo in the X-Z plane, else {presets[-1]})",
     )
     p.add_argument("--baseline", choices=("playback",), help="plain playback of the recorded path instead")
     p.add_argument("-o", "--output", required=True, metavar="TRACE", help="the trace to write (.npz)")
@@ -156,7 +163,7 @@ def register_replay(sub: Any) -> None:
 
 def _replay(args: argparse.Namespace) -> int:
     program = TaskProgram.load(args.program)
-    env = _read_json(args.env, "env") if args.env else None
+    env = Environment.load(args.env) if args.env else None
     with stage("replaying", enabled=not args.quiet):
         trace = replay(program, env=env, arm=args.arm, baseline=args.baseline, seed=args.seed)
     metrics = evaluate(trace, program)
@@ -221,7 +228,9 @@ def _demo(args: argparse.Namespace) -> int:
         program = segment(demo, source=demo_path)
         scores = segmentation_scores(program, demo.truth)
     program.save(out / "program.json")
-    env = {"surfaces": [{k: s[k] for k in _ENV_KEYS} for s in demo.truth["surfaces"]]}
+    env = Environment.from_dict(
+        {"surfaces": [{k: s[k] for k in _ENV_KEYS} for s in demo.truth["surfaces"]]}
+    ).to_dict()
     arm = str(demo.truth.get("arm", "planar2"))
     with stage("replaying", enabled=not quiet):
         trace = replay(program, env=env, arm=arm)  # type: ignore[arg-type]

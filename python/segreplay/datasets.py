@@ -350,10 +350,10 @@ def _orthonormal(x: ArrayLike, field: str) -> Array:
     return arr
 
 
-#: Contact parameters of the default synthetic surface.
-CONTACT_STIFFNESS: float = 2e4
-CONTACT_DAMPING: float = 50.0
-CONTACT_FRICTION: float = 0.3
+#: Contact parameters of the default synthetic surface (the default table's, from the core).
+CONTACT_STIFFNESS: float = _core.defaults()["table"]["stiffness"]
+CONTACT_DAMPING: float = _core.defaults()["table"]["damping"]
+CONTACT_FRICTION: float = _core.defaults()["table"]["friction"]
 
 
 def _plane(point: ArrayLike, normal: ArrayLike, stiffness: float = CONTACT_STIFFNESS) -> dict[str, Any]:

@@ -23,7 +23,7 @@ from . import _core
 from .errors import DataError
 from .fileio import atomic_path
 from .program import TaskProgram
-from .sim import Environment
+from .sim import DEFAULTS, Environment
 
 __all__ = [
     "MODES",
@@ -45,24 +45,16 @@ _ARRAYS = ("t", "p", "f", "q", "tau", "f_true", "penetration", "segment", "mode"
 
 
 def default_environment() -> dict[str, Any]:
-    """The default table in DESIGN.md's environment JSON form: the plane z = 0,
-    2e4 N/m, 50 N·s/m, μ = 0.3."""
-    return {
-        "surfaces": [
-            {
-                "shape": "plane",
-                "point": [0.0, 0.0, 0.0],
-                "normal": [0.0, 0.0, 1.0],
-                "stiffness": 2e4,
-                "damping": 50.0,
-                "friction": 0.3,
-            }
-        ]
-    }
+    """The default table in DESIGN.md's environment JSON form (the plane z = 0
+    with the default contact parameters, :data:`segreplay.sim.DEFAULTS`)."""
+    return Environment().to_dict()
 
 
-#: Contact parameters a program does not estimate, for :func:`demonstrated_environment`.
-DEFAULT_DAMPING, DEFAULT_FRICTION, DEFAULT_STIFFNESS = 50.0, 0.3, 2e4
+#: Contact parameters a program does not estimate, for :func:`demonstrated_environment`
+#: (the default table's, from the core).
+DEFAULT_DAMPING: float = DEFAULTS["table"]["damping"]
+DEFAULT_FRICTION: float = DEFAULTS["table"]["friction"]
+DEFAULT_STIFFNESS: float = DEFAULTS["table"]["stiffness"]
 
 
 def demonstrated_environment(program: TaskProgram) -> dict[str, Any]:
@@ -100,7 +92,7 @@ def demonstrated_environment(program: TaskProgram) -> dict[str, Any]:
                     "friction": DEFAULT_FRICTION,
                 }
             )
-    return {"surfaces": planes} if planes else default_environment()
+    return Environment.from_dict({"surfaces": planes}).to_dict() if planes else default_environment()
 
 
 def choose_arm(program: TaskProgram) -> Literal["planar2", "spatial3"]:
@@ -109,30 +101,30 @@ def choose_arm(program: TaskProgram) -> Literal["planar2", "spatial3"]:
     return "planar2" if float(np.max(np.abs(ys))) < 2e-3 else "spatial3"
 
 
-def _env_dict(env: Any, program: TaskProgram | None = None) -> dict[str, Any]:
-    """``env`` as the environment dict, validated by :class:`segreplay.sim.Environment`:
-    ``None`` (the program's demonstrated environment), an ``Environment``, a dict
-    in DESIGN.md's JSON form, or the path of such a JSON file."""
+def _environment(env: Any, program: TaskProgram | None = None) -> Environment:
+    """``env`` parsed and validated by the core: ``None`` (the program's
+    demonstrated environment), an ``Environment``, a dict in DESIGN.md's JSON
+    form, or the path of such a JSON file."""
     if env is None:
-        return demonstrated_environment(program) if program is not None else default_environment()
+        return Environment.from_dict(
+            demonstrated_environment(program) if program is not None else default_environment()
+        )
     if isinstance(env, Environment):
-        text = env.to_json()
-    elif isinstance(env, (str, os.PathLike)):
+        return env
+    if isinstance(env, (str, os.PathLike)):
         try:
             text = Path(env).read_text(encoding="utf-8")
         except OSError as e:
             raise DataError(f"env: cannot read {os.fspath(env)!r}: {e.strerror}", "env") from None
-    elif isinstance(env, Mapping):
-        try:
-            text = json.dumps(env, allow_nan=False)
-        except (TypeError, ValueError) as e:
-            raise DataError(f"env: not JSON-able ({e})", "env") from None
-    else:
-        raise DataError(
-            f"env: expected a dict, a JSON path or an Environment, got {type(env).__name__}", "env"
-        )
-    parsed: dict[str, Any] = json.loads(Environment.from_json(text).to_json())
-    return parsed
+        return Environment.from_json(text)
+    if isinstance(env, Mapping):
+        return Environment.from_dict(dict(env))
+    raise DataError(f"env: expected a dict, a JSON path or an Environment, got {type(env).__name__}", "env")
+
+
+def _env_dict(env: Any, program: TaskProgram | None = None) -> dict[str, Any]:
+    """``env`` (as :func:`_environment` takes it) as its JSON form."""
+    return _environment(env, program).to_dict()
 
 
 @dataclass(frozen=True, eq=False)
@@ -244,9 +236,9 @@ def replay(
     ----------
     program : TaskProgram
         The program (from :func:`segreplay.segment` or :meth:`TaskProgram.load`).
-    env : dict, path or None
-        The replay environment in DESIGN.md's JSON form (a dict, a JSON file, or
-        an object with ``to_dict()``); ``None`` replays in the demonstrated
+    env : Environment, dict, path or None
+        The replay environment: a :class:`segreplay.sim.Environment`, or its
+        JSON form (a dict, a JSON file); ``None`` replays in the demonstrated
         environment (:func:`demonstrated_environment`).
     arm : {"auto", "planar2", "spatial3"}
         The simulated arm; it starts with its tip at the program's start pose.
@@ -284,13 +276,14 @@ def replay(
         raise DataError(f"program: expected a TaskProgram, got {type(program).__name__}", "program")
     if baseline not in (None, "playback"):
         raise DataError(f"baseline: expected 'playback' or None, got {baseline!r}", "baseline")
-    env_d = _env_dict(env, program)
+    environment = _environment(env, program)
+    env_d = environment.to_dict()
     if arm == "auto":
         arm = choose_arm(program)
     out = _core.replay_program(
-        program.to_dict(),
+        program._program,
         arm,
-        env_d,
+        environment._env,
         rigid,
         float(feedback_ratio),
         float(force_noise),

@@ -1,9 +1,10 @@
 """What a file holds: demonstrations (CSV, NPZ, ROS 2 bag), task programs and environments (JSON).
 
 :func:`describe` returns a JSON-able summary dict, :func:`format_description`
-renders it as aligned text (what ``segreplay inspect`` prints). A program
-JSON is summarised from the JSON itself (kinds, times, normals), so any
-version can be looked at; validation is the program loader's job.
+renders it as aligned text (what ``segreplay inspect`` prints). Programs and
+environments are read by the core's parser (as ``replay`` reads them), so a
+file that ``replay`` would refuse is refused here with the same one-line
+error naming the field.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ import numpy as np
 from .demonstration import Demonstration
 from .errors import DataError
 from .preprocess import detect_holds
+from .program import FORMAT, VERSION, TaskProgram
+from .sim import Environment
 
 __all__ = ["describe", "format_description"]
 
@@ -71,53 +74,52 @@ def _npz_arrays(path: Path) -> dict[str, list[int]]:
         raise DataError(f"{path}: not a readable .npz file ({e})", "path") from None
 
 
-def _describe_program(path: Path, doc: dict[str, Any]) -> dict[str, Any]:
-    segs = doc.get("segments")
-    if not isinstance(segs, list):
-        raise DataError(f"{path}: program has no 'segments' list", "segments")
+def _describe_program(program: TaskProgram) -> dict[str, Any]:
     rows: list[dict[str, Any]] = []
     kinds: dict[str, int] = {}
-    for i, s in enumerate(segs):
-        if not isinstance(s, dict):
-            raise DataError(f"{path}: segment {i} is not an object", "segments", i)
-        kind = str(s.get("kind", "?"))
-        kinds[kind] = kinds.get(kind, 0) + 1
-        row = {k: s[k] for k in ("kind", "t_start", "t_end", "normal", "stiffness_estimate") if k in s}
-        if "constrained_directions" in s and isinstance(s["constrained_directions"], list):
-            row["constrained"] = len(s["constrained_directions"])
+    for s in program.segments:
+        kinds[s.kind] = kinds.get(s.kind, 0) + 1
+        row: dict[str, Any] = {"kind": s.kind, "t_start": s.t_start, "t_end": s.t_end}
+        if s.normal is not None and s.constrained_directions is not None:
+            row["normal"] = [float(x) for x in s.normal]
+            row["stiffness_estimate"] = s.stiffness_estimate
+            row["constrained"] = len(s.constrained_directions)
         rows.append(row)
-    times = [float(r[k]) for r in rows for k in ("t_start", "t_end") if isinstance(r.get(k), int | float)]
     return {
         "kind": "program",
-        "format": doc.get("format"),
-        "version": doc.get("version"),
-        "segments": len(segs),
+        "format": FORMAT,
+        "version": VERSION,
+        "segments": len(program.segments),
         "segment_kinds": kinds,
-        "t_start": min(times) if times else None,
-        "t_end": max(times) if times else None,
-        "other_keys": sorted(k for k in doc if k not in ("format", "version", "segments")),
+        "t_start": program.segments[0].t_start,
+        "t_end": program.segments[-1].t_end,
+        "other_keys": ["analysis", "source", "start_pose"],
         "segment_table": rows,
     }
 
 
 def _describe_json(path: Path) -> dict[str, Any]:
     try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
+        text = path.read_text(encoding="utf-8")
+        doc = json.loads(text)
     except json.JSONDecodeError as e:
         raise DataError(f"{path}: not valid JSON ({e.msg} at line {e.lineno})", "path") from None
     except UnicodeDecodeError:
         raise DataError(f"{path}: not a UTF-8 text file", "path") from None
-    if isinstance(doc, dict) and doc.get("format") == "segreplay.program":
-        return _describe_program(path, doc)
-    if isinstance(doc, dict) and isinstance(doc.get("surfaces"), list):
-        surfaces = doc["surfaces"]
-        return {
-            "kind": "environment",
-            "surfaces": len(surfaces),
-            "shapes": [s.get("shape") for s in surfaces if isinstance(s, dict)],
-        }
+    try:
+        if isinstance(doc, dict) and "format" in doc:
+            return _describe_program(TaskProgram.from_json(text))
+        if isinstance(doc, dict) and "surfaces" in doc:
+            env = Environment.from_json(text)
+            return {
+                "kind": "environment",
+                "surfaces": len(env.surfaces),
+                "shapes": [s.shape for s in env.surfaces],
+            }
+    except DataError as e:
+        raise DataError(f"{path}: {e}", e.field, e.index) from None
     raise DataError(
-        f"{path}: neither a segreplay program (format 'segreplay.program') nor an environment ('surfaces')",
+        f"{path}: neither a segreplay program (format {FORMAT!r}) nor an environment ('surfaces')",
         "format",
     )
 

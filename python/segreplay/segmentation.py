@@ -18,10 +18,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from ._schema import Array, _triple, _vec3
 from .demonstration import check_rows, check_time
 from .errors import DataError
-from .program import TaskProgram
+from .linalg import as_float64
+from .program import Array, TaskProgram
 
 __all__ = ["SegmentationAnalysis", "segment"]
 
@@ -201,8 +201,12 @@ def segment(
     f = check_rows(demo.f, "f", len(t), 3)
     if model not in ("K", "KB", "KBM"):
         raise DataError(f'model: expected "K", "KB" or "KBM", got {model!r}', "model")
-    bias = None if force_bias is None else _triple(_vec3(list(force_bias), "force_bias"))
-    d, a = _core.segment(
+    if force_bias is None:
+        bias = None
+    else:
+        b = check_rows(np.atleast_2d(as_float64(force_bias, "force_bias")), "force_bias", 1, 3)[0]
+        bias = (float(b[0]), float(b[1]), float(b[2]))
+    core, a = _core.segment(
         t,
         p,
         f,
@@ -220,9 +224,9 @@ def segment(
         bias,
         float(path_rate),
     )
+    program = TaskProgram._of(core)
     if source is not None:
-        d["source"] = {"sha256": _sha256(source), "path": os.fspath(source)}
-    program = TaskProgram.from_dict(d)
+        program = program.with_source(_sha256(source), os.fspath(source))
     if not return_analysis:
         return program
     analysis = SegmentationAnalysis(t=t, **a)

@@ -21,6 +21,7 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -38,6 +39,7 @@ from .fileio import atomic_path
 from .linalg import as_float64
 
 __all__ = [
+    "DEFAULTS",
     "Arm",
     "Controller",
     "Environment",
@@ -50,7 +52,15 @@ __all__ = [
 ]
 
 ArmName = Literal["planar2", "spatial3"]
-_JOINTS = {"planar2": 2, "spatial3": 3}
+
+#: The core's defaults (read-only): ``table`` (the default table's
+#: ``stiffness`` N/m, ``damping`` N·s/m, ``friction`` μ), ``motor`` (the
+#: default motor, :class:`Motor`'s fields) and ``arms`` (each preset's
+#: ``joints`` and ``rest_pose``, rad). Each value is defined once, in the core.
+DEFAULTS: dict[str, Any] = _core.defaults()
+_TABLE: dict[str, float] = DEFAULTS["table"]
+_MOTOR: dict[str, float] = DEFAULTS["motor"]
+_JOINTS: dict[str, int] = {name: a["joints"] for name, a in DEFAULTS["arms"].items()}
 
 
 def _finite(value: float, name: str, *, positive: bool = False, nonneg: bool = False) -> float:
@@ -87,12 +97,12 @@ class Motor:
         Kinetic and breakaway (static) Coulomb friction, N·m (stiction >= coulomb).
     """
 
-    rotor_inertia: float = 0.05
-    stiffness: float = 5000.0
-    damping: float = 10.0
-    viscous: float = 0.0
-    coulomb: float = 0.0
-    stiction: float = 0.0
+    rotor_inertia: float = _MOTOR["rotor_inertia"]
+    stiffness: float = _MOTOR["stiffness"]
+    damping: float = _MOTOR["damping"]
+    viscous: float = _MOTOR["viscous"]
+    coulomb: float = _MOTOR["coulomb"]
+    stiction: float = _MOTOR["stiction"]
 
     def row(self) -> list[float]:
         return [self.rotor_inertia, self.stiffness, self.damping, self.viscous, self.coulomb, self.stiction]
@@ -119,7 +129,8 @@ class Arm:
 
     def __post_init__(self) -> None:
         if self.name not in _JOINTS:
-            raise DataError(f'arm.name: expected "planar2" or "spatial3", got {self.name!r}', "arm.name")
+            names = " or ".join(f'"{n}"' for n in _JOINTS)
+            raise DataError(f"arm.name: expected {names}, got {self.name!r}", "arm.name")
         if isinstance(self.motors, tuple) and len(self.motors) != self.n:
             raise DataError(f"arm.motors: expected {self.n} motors, got {len(self.motors)}", "arm.motors")
 
@@ -136,90 +147,93 @@ class Arm:
 
 @dataclass(frozen=True)
 class Plane:
-    """A compliant plane: ``point`` on it, unit ``normal`` into free space,
-    ``stiffness`` N/m, ``damping`` N·s/m, Coulomb ``friction`` μ."""
+    """A compliant plane: ``point`` on it (m), unit ``normal`` into free space,
+    ``stiffness`` N/m, ``damping`` N·s/m, Coulomb ``friction`` μ (defaults:
+    the table ``z = 0`` with :data:`DEFAULTS` ``["table"]``). Its fields are
+    the keys of a surface in the environment JSON."""
 
     point: tuple[float, float, float] = (0.0, 0.0, 0.0)
     normal: tuple[float, float, float] = (0.0, 0.0, 1.0)
-    stiffness: float = 2e4
-    damping: float = 50.0
-    friction: float = 0.3
+    stiffness: float = _TABLE["stiffness"]
+    damping: float = _TABLE["damping"]
+    friction: float = _TABLE["friction"]
+    shape: Literal["plane"] = "plane"
 
-    def row(self) -> list[float]:
-        return [*self.point, *self.normal, self.stiffness, self.damping, self.friction]
 
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "shape": "plane",
-            "point": list(self.point),
-            "normal": list(self.normal),
-            "stiffness": self.stiffness,
-            "damping": self.damping,
-            "friction": self.friction,
-        }
+def _parse(doc: Any, what: str = "environment") -> _core.Environment:
+    try:
+        text = json.dumps(doc, allow_nan=False)
+    except ValueError as e:
+        raise DataError(f"{what}: non-finite number ({e})", what) from None
+    except TypeError as e:
+        raise DataError(f"{what}: not a JSON document ({e})", what) from None
+    return _core.Environment.from_json(text)
 
-    @staticmethod
-    def from_dict(d: Any, where: str) -> Plane:
-        if not isinstance(d, dict):
-            raise DataError(f"{where}: expected an object, got {type(d).__name__}", where)
-        if d.get("shape", "plane") != "plane":
-            raise DataError(
-                f'{where}.shape: only "plane" is supported, got {d.get("shape")!r}', f"{where}.shape"
-            )
-        unknown = set(d) - {"shape", "point", "normal", "stiffness", "damping", "friction"}
-        if unknown:
-            raise DataError(f"{where}: unknown keys {sorted(unknown)}", where)
-        table = Plane()
-        try:
-            point = tuple(float(v) for v in d.get("point", table.point))
-            normal = tuple(float(v) for v in d.get("normal", table.normal))
-        except (TypeError, ValueError) as e:
-            raise DataError(f"{where}: point and normal must be lists of 3 numbers ({e})", where) from e
-        if len(point) != 3 or len(normal) != 3:
-            raise DataError(f"{where}: point and normal must have 3 entries", where)
-        values = {}
-        for key in ("stiffness", "damping", "friction"):
-            v = d.get(key, getattr(table, key))
-            if isinstance(v, bool) or not isinstance(v, (int, float)):
-                raise DataError(f"{where}.{key}: expected a number, got {v!r}", f"{where}.{key}")
-            values[key] = float(v)
-        return Plane(point, normal, **values)
+
+def _views(core: _core.Environment) -> tuple[Plane, ...]:
+    doc = json.loads(core.to_json())
+    return tuple(
+        Plane(**{**s, "point": tuple(s["point"]), "normal": tuple(s["normal"])}) for s in doc["surfaces"]
+    )
 
 
 @dataclass(frozen=True)
 class Environment:
-    """The surfaces the tool can touch (default: the table ``z = 0``,
-    2e4 N/m, 50 N·s/m, μ = 0.3). JSON: DESIGN.md's environment format."""
+    """The surfaces the tool can touch (default: the table ``z = 0`` with the
+    default contact parameters, :class:`Plane`). JSON: DESIGN.md's
+    environment format, defined, parsed and validated by the core (the JSON
+    Schema: ``segreplay schema environment``); this class is a typed view of
+    what the core parsed (normals are normalised; a bad surface raises
+    :class:`~segreplay.errors.DataError` naming ``surfaces[i].field``)."""
 
     surfaces: tuple[Plane, ...] = (Plane(),)
+    _env: _core.Environment = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.surfaces, tuple | list) or not all(
+            isinstance(s, Plane) for s in self.surfaces
+        ):
+            raise DataError("surfaces: expected a tuple of Plane", "surfaces")
+        core = _parse({"surfaces": [dataclasses.asdict(s) for s in self.surfaces]})
+        object.__setattr__(self, "_env", core)
+        object.__setattr__(self, "surfaces", _views(core))
 
     @staticmethod
     def free_space() -> Environment:
         return Environment(())
 
     def to_json(self) -> str:
-        return json.dumps({"surfaces": [s.to_dict() for s in self.surfaces]}, indent=2)
+        """The JSON text the core writes."""
+        return self._env.to_json()
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON form (plain dicts and lists), as the core writes it."""
+        out: dict[str, Any] = json.loads(self.to_json())
+        return out
 
     @staticmethod
     def from_json(text: str) -> Environment:
-        try:
-            doc = json.loads(text)
-        except json.JSONDecodeError as e:
-            raise DataError(f"environment: invalid JSON ({e})", "environment") from e
-        if not isinstance(doc, dict) or not isinstance(doc.get("surfaces"), list):
-            raise DataError('environment: expected {"surfaces": [...]}', "surfaces")
-        return Environment(tuple(Plane.from_dict(s, f"surfaces[{i}]") for i, s in enumerate(doc["surfaces"])))
+        """Parse and validate environment JSON text (raises :class:`DataError` naming the field)."""
+        return Environment(_views(_core.Environment.from_json(text)))
+
+    @staticmethod
+    def from_dict(doc: Any) -> Environment:
+        """Parse and validate the environment's JSON form (a dict)."""
+        return Environment(_views(_parse(doc)))
 
     def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the environment as JSON, atomically."""
+        text = self.to_json()
         with atomic_path(path) as tmp:
-            tmp.write_text(self.to_json() + "\n")
+            tmp.write_text(text, encoding="utf-8")
 
     @staticmethod
     def load(path: str | os.PathLike[str]) -> Environment:
-        return Environment.from_json(Path(path).read_text())
-
-    def table(self) -> NDArray[np.float64]:
-        return np.array([s.row() for s in self.surfaces], dtype=np.float64).reshape(-1, 9)
+        """Read and validate an environment JSON file (errors start with the file's path)."""
+        try:
+            return Environment.from_json(Path(path).read_text(encoding="utf-8"))
+        except DataError as e:
+            raise DataError(f"{os.fspath(path)}: {e}", e.field, e.index) from None
 
 
 @dataclass(frozen=True)
@@ -324,8 +338,9 @@ def run(
         Desired tip position (m), velocity (m/s; zero if None) and the
         feed-forward force on the environment (N; zero if None).
     q0, qd0 : (n,)
-        Start state (default: ``(0.3, -1.6)``, tip 8 cm above the table;
-        rest). Flexible joints start pre-loaded by gravity.
+        Start state (default: the preset's rest pose, :data:`DEFAULTS`
+        ``["arms"]``, shoulder and elbow ``(0.3, -1.6)``, tip 8 cm above the
+        table; at rest). Flexible joints start pre-loaded by gravity.
     seed : int
         Seed of the sensor noise.
     dt : float
@@ -349,8 +364,7 @@ def run(
     pos = check_rows(position, "position", None, 3)
     vel = None if velocity is None else check_rows(velocity, "velocity", len(pos), 3)
     frc = None if force is None else check_rows(force, "force", len(pos), 3)
-    default_q0 = [0.3, -1.6] if n == 2 else [0.0, 0.3, -1.6]
-    q0a = _vec(default_q0 if q0 is None else q0, "q0", n)
+    q0a = _vec(DEFAULTS["arms"][arm.name]["rest_pose"] if q0 is None else q0, "q0", n)
     qd0a = _vec(np.zeros(n) if qd0 is None else qd0, "qd0", n)
     c = controller
     stiffness = _vec(c.stiffness, "controller.stiffness")
@@ -381,7 +395,7 @@ def run(
         arm.name,
         arm.rigid,
         arm.motor_table(),
-        env.table(),
+        env._env,
         stiffness,
         damping,
         np.ascontiguousarray(frame),

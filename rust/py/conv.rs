@@ -1,8 +1,7 @@
 //! All conversions between Python and the core: NumPy arrays in (checked
 //! for dtype and shape, made contiguous), NumPy arrays out, and the mapping
-//! of [`CoreError`] onto the `segreplay.errors` exception tree.
-
-pub mod program;
+//! of [`CoreError`] onto the `segreplay.errors` exception tree. (Programs and
+//! environments cross as the core's own objects: [`crate::format`].)
 
 use numpy::ndarray::{ArrayD, IxDyn};
 use std::mem::MaybeUninit;
@@ -191,90 +190,6 @@ pub fn flatten33(rows: &[[[f64; 3]; 3]]) -> Vec<f64> {
     rows.iter().flat_map(|m| m.iter().flatten().copied()).collect()
 }
 
-/// A task program as the plain dict of its JSON form (`segreplay.program`, version 1).
-pub fn program_dict<'py>(
-    py: Python<'py>,
-    prog: &segreplay::program::TaskProgram,
-) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
-    use pyo3::types::PyDict;
-    use segreplay::program::{ExitCondition, Path};
-    let path_dict = |path: &Path| -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("t", path.t.clone())?;
-        d.set_item("p", path.p.iter().map(|q| q.to_vec()).collect::<Vec<_>>())?;
-        Ok(d)
-    };
-    let segments = pyo3::types::PyList::empty(py);
-    for s in &prog.segments {
-        let d = PyDict::new(py);
-        d.set_item("kind", s.kind.as_str())?;
-        d.set_item("t_start", s.t_start)?;
-        d.set_item("t_end", s.t_end)?;
-        d.set_item("path", path_dict(&s.path)?)?;
-        let e = PyDict::new(py);
-        match &s.exit {
-            ExitCondition::ForceAbove { threshold, direction } => {
-                e.set_item("type", "force_above")?;
-                e.set_item("threshold", *threshold)?;
-                e.set_item("direction", direction.to_vec())?;
-            }
-            ExitCondition::ForceBelow { threshold, dwell } => {
-                e.set_item("type", "force_below")?;
-                e.set_item("threshold", *threshold)?;
-                e.set_item("dwell", *dwell)?;
-            }
-            ExitCondition::PathEnd => e.set_item("type", "path_end")?,
-            ExitCondition::Time { duration } => {
-                e.set_item("type", "time")?;
-                e.set_item("duration", *duration)?;
-            }
-        }
-        d.set_item("exit", e)?;
-        if let Some(c) = &s.contact {
-            d.set_item("normal", c.normal.to_vec())?;
-            d.set_item(
-                "constrained_directions",
-                c.constrained_directions.iter().map(|v| v.to_vec()).collect::<Vec<_>>(),
-            )?;
-            d.set_item("stiffness_estimate", c.stiffness_estimate)?;
-            d.set_item("direction_stiffness", c.direction_stiffness.clone())?;
-            d.set_item("identified", c.identified)?;
-            let fp = PyDict::new(py);
-            fp.set_item("t", c.force_profile.t.clone())?;
-            fp.set_item("force", c.force_profile.force.clone())?;
-            fp.set_item("directions", c.force_profile.directions.clone())?;
-            d.set_item("force_profile", fp)?;
-            d.set_item("tangential_path", path_dict(&c.tangential_path)?)?;
-        }
-        segments.append(d)?;
-    }
-    let a = &prog.analysis;
-    let analysis = PyDict::new(py);
-    analysis.set_item("f_on", a.f_on)?;
-    analysis.set_item("f_off", a.f_off)?;
-    analysis.set_item("dwell", a.dwell)?;
-    analysis.set_item("window", a.window)?;
-    analysis.set_item("model", a.model.as_str())?;
-    analysis.set_item("constrained_ratio", a.constrained_ratio)?;
-    analysis.set_item("min_segment", a.min_segment)?;
-    analysis.set_item("onset_sigmas", a.onset_sigmas)?;
-    analysis.set_item("force_bias", a.force_bias.to_vec())?;
-    analysis.set_item("force_noise", a.force_noise)?;
-    analysis.set_item("sample_rate", a.sample_rate)?;
-    analysis.set_item("path_rate", a.path_rate)?;
-    let source = PyDict::new(py);
-    source.set_item("sha256", prog.source.sha256.clone())?;
-    source.set_item("path", prog.source.path.clone())?;
-    let out = PyDict::new(py);
-    out.set_item("format", "segreplay.program")?;
-    out.set_item("version", 1)?;
-    out.set_item("start_pose", prog.start_pose.to_vec())?;
-    out.set_item("source", source)?;
-    out.set_item("analysis", analysis)?;
-    out.set_item("segments", segments)?;
-    Ok(out)
-}
-
 /// A float64 argument of exactly `N` values (any shape with `N` elements
 /// is refused unless it is `(N,)`), e.g. a 3-vector.
 pub fn fixed<const N: usize>(py: Python<'_>, obj: &Bound<'_, PyAny>, field: &str) -> PyResult<[f64; N]> {
@@ -333,19 +248,9 @@ pub fn trace_dict<'py>(py: Python<'py>, tr: segreplay::rollout::Trace) -> PyResu
     Ok(out)
 }
 
-/// The arm preset named `name` (`"planar2"` or `"spatial3"`).
+/// The arm preset named `name` (`segreplay::model::presets::PRESETS`).
 pub fn arm_model(py: Python<'_>, name: &str) -> PyResult<segreplay::model::ArmModel> {
-    use segreplay::model::ArmModel;
-    match name {
-        "planar2" => Ok(ArmModel::planar2()),
-        "spatial3" => Ok(ArmModel::spatial3()),
-        other => Err(data_error(
-            py,
-            format!("arm: expected \"planar2\" or \"spatial3\", got {other:?}"),
-            "arm",
-            None,
-        )),
-    }
+    segreplay::model::ArmModel::preset(name).map_err(|e| core_err(py, e))
 }
 
 /// A demonstration's `t (N,)`, `p (N,3)` and `f (N,3)` float64 arguments,

@@ -1,12 +1,15 @@
 //! `segreplay._core`: the thin pyo3 layer over the `segreplay` core crate.
 //!
-//! One file per concept (`linalg`, `estimation`, `teacher`); every array and error
-//! conversion lives in [`conv`]. Each entry point checks its input there,
+//! One file per concept (`linalg`, `estimation`, `program`, `replay`,
+//! `teacher`, `sim`, the file formats in `format`, the defaults in
+//! `defaults`); every array and error conversion lives in [`conv`]. Each entry point checks its input there,
 //! releases the GIL for the numerics and returns NumPy arrays. The public,
 //! typed API is the Python package `segreplay`, which wraps these.
 
 mod conv;
+mod defaults;
 mod estimation;
+mod format;
 mod linalg;
 mod program;
 mod replay;
@@ -25,5 +28,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     replay::register(m)?;
     teacher::register(m)?;
     sim::register(m)?;
+    format::register(m)?;
+    defaults::register(m)?;
     Ok(())
 }

@@ -7,9 +7,8 @@ use segreplay::datasets::{contact_task, ContactTaskConfig, Plane};
 use segreplay::estimation::impedance::{ImpedanceConfig, Model};
 use segreplay::program::{analyze, Analysis, SegmentConfig};
 
-use crate::conv::{
-    check_shape, data_error, demo_arrays, f64_array, flatten, flatten33, program_dict, to_numpy, IntoPyResult,
-};
+use crate::conv::{check_shape, data_error, demo_arrays, f64_array, flatten, flatten33, to_numpy, IntoPyResult};
+use crate::format::PyProgram;
 
 fn analysis_dict<'py>(py: Python<'py>, a: Analysis, n: usize) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
@@ -23,7 +22,7 @@ fn analysis_dict<'py>(py: Python<'py>, a: Analysis, n: usize) -> PyResult<Bound<
     Ok(out)
 }
 
-/// Segmentation: `(program dict, analysis dict)`.
+/// Segmentation: `(program, analysis dict)`.
 #[pyfunction]
 #[pyo3(signature = (t, p, f, window, model, derivative_window, derivative_order, position_noise, f_on, f_off, dwell, constrained_ratio, min_segment, onset_sigmas, force_bias, path_rate))]
 #[allow(clippy::too_many_arguments)]
@@ -45,7 +44,7 @@ fn segment<'py>(
     onset_sigmas: f64,
     force_bias: Option<[f64; 3]>,
     path_rate: f64,
-) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+) -> PyResult<(PyProgram, Bound<'py, PyDict>)> {
     let (t, p, f) = demo_arrays(py, t, p, f)?;
     let n = t.shape[0];
     let cfg = SegmentConfig {
@@ -69,7 +68,7 @@ fn segment<'py>(
     };
     let (t_s, p_s, f_s): (&[f64], &[f64], &[f64]) = (&t.data, &p.data, &f.data);
     let (prog, analysis) = py.detach(|| analyze(t_s, p_s, f_s, &cfg)).py(py)?;
-    Ok((program_dict(py, &prog)?, analysis_dict(py, analysis, n)?))
+    Ok((PyProgram { inner: prog }, analysis_dict(py, analysis, n)?))
 }
 
 /// The analytic wiping demonstration: a dict of arrays and truth.

@@ -1,6 +1,6 @@
-//! Binding of `segreplay::replay`: a task program (its dict form) replayed
-//! on a simulated arm in an environment, the whole run in Rust with the GIL
-//! released; the trace comes back as NumPy arrays.
+//! Binding of `segreplay::replay`: a task program replayed on a simulated
+//! arm in an environment (both as the core parsed them), the whole run in
+//! Rust with the GIL released; the trace comes back as NumPy arrays.
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -10,8 +10,8 @@ use segreplay::replay::{replay, start_pose, ReplayConfig, ReplayMode, ReplaySetu
 use segreplay::rollout::RunEnd;
 use segreplay::sim::{MotorParams, Plant, PlantConfig, SensorConfig};
 
-use crate::conv::program::{environment_from_dict, program_from_dict};
 use crate::conv::{arm_model, data_error, to_numpy, IntoPyResult};
+use crate::format::{PyEnvironment, PyProgram};
 
 fn config_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<ReplayConfig> {
     let mut c = ReplayConfig::default();
@@ -63,16 +63,16 @@ fn config_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<ReplayCon
     Ok(c)
 }
 
-/// Replays `program` (a dict) on `arm` in `env` (a dict); returns the trace
+/// Replays `program` on `arm` in `env`; returns the trace
 /// as a dict of arrays plus `end` (why it ended) and `completed`.
 #[pyfunction]
 #[pyo3(signature = (program, arm, env, rigid, feedback_ratio, force_noise, angle_noise, torque_noise, seed, playback_stiffness, config))]
 #[allow(clippy::too_many_arguments)]
 fn replay_program<'py>(
     py: Python<'py>,
-    program: &Bound<'py, PyAny>,
+    program: PyRef<'py, PyProgram>,
     arm: &str,
-    env: &Bound<'py, PyAny>,
+    env: PyRef<'py, PyEnvironment>,
     rigid: bool,
     feedback_ratio: f64,
     force_noise: f64,
@@ -82,9 +82,8 @@ fn replay_program<'py>(
     playback_stiffness: Option<f64>,
     config: &Bound<'py, PyDict>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let program = program_from_dict(py, program)?;
-    program.validate().py(py)?;
-    let environment = environment_from_dict(py, env)?;
+    let program = program.inner.clone();
+    let environment = env.inner.clone();
     let model = arm_model(py, arm)?;
     let n = model.n();
     let motor = MotorParams {

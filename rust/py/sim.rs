@@ -10,10 +10,11 @@ use pyo3::types::PyDict;
 use segreplay::control::{ArmController, CartesianImpedance, ImpedanceGains, Safety, SafetyLimits, TorqueFeedback};
 use segreplay::model::{ArmModel, JointVector};
 use segreplay::rollout::{run, ArraySetpoints, Trace};
-use segreplay::sim::{Environment, MotorParams, Plant, PlantConfig, SensorConfig, Surface};
+use segreplay::sim::{MotorParams, Plant, PlantConfig, SensorConfig};
 use segreplay::{CoreError, Result};
 
 use crate::conv::{arm_model, check_shape, f64_array, fixed, matrix, opt_f64_array, trace_dict, IntoPyResult};
+use crate::format::PyEnvironment;
 
 /// Everything but the arrays, checked and ready to build from.
 struct Spec {
@@ -80,7 +81,7 @@ fn build(spec: &Spec) -> Result<(Plant, ArmController)> {
 /// is (torque, force, tip speed, joint speed); `sensors` is (force noise,
 /// force bias (3), angle noise, torque noise).
 #[pyfunction]
-#[pyo3(signature = (arm, rigid, motors, surfaces, stiffness, damping, frame, b0_ratio, joint_damping, limits,
+#[pyo3(signature = (arm, rigid, motors, env, stiffness, damping, frame, b0_ratio, joint_damping, limits,
                     position, velocity, force, q0, qd0, sensors, seed, dt, link_substeps, motor_substeps, solver_substeps))]
 #[allow(clippy::too_many_arguments)]
 fn sim_run<'py>(
@@ -88,7 +89,7 @@ fn sim_run<'py>(
     arm: &str,
     rigid: bool,
     motors: &Bound<'py, PyAny>,
-    surfaces: &Bound<'py, PyAny>,
+    env: PyRef<'py, PyEnvironment>,
     stiffness: &Bound<'py, PyAny>,
     damping: Option<&Bound<'py, PyAny>>,
     frame: &Bound<'py, PyAny>,
@@ -123,18 +124,6 @@ fn sim_run<'py>(
             rigid,
         })
         .collect();
-    let s = matrix(py, surfaces, "surfaces", None, 9)?;
-    let surfaces = s
-        .data
-        .chunks(9)
-        .map(|r| Surface::Plane {
-            point: Vector3::new(r[0], r[1], r[2]),
-            normal: Vector3::new(r[3], r[4], r[5]),
-            stiffness: r[6],
-            damping: r[7],
-            friction: r[8],
-        })
-        .collect();
     let fr = matrix(py, frame, "frame", Some(3), 3)?;
     let [torque, force_limit, tip_speed, joint_speed] = fixed::<4>(py, limits, "limits")?;
     let [force_noise, bx, by, bz, angle_noise, torque_noise] = fixed::<6>(py, sensors, "sensors")?;
@@ -143,7 +132,7 @@ fn sim_run<'py>(
     let spec = Spec {
         config: PlantConfig {
             motors,
-            environment: Environment { surfaces },
+            environment: env.inner.clone(),
             sensors: SensorConfig {
                 force_noise,
                 force_bias: Vector3::new(bx, by, bz),

@@ -2,6 +2,7 @@
 //! demonstrator's habits (force range, strokes, wobble, rates, noise).
 
 use super::contact_task::unit;
+use crate::sim::environment::{TABLE_DAMPING, TABLE_FRICTION, TABLE_STIFFNESS};
 
 /// A compliant plane.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,14 +20,15 @@ pub struct Plane {
 }
 
 impl Plane {
-    /// A plane with the default contact parameters (2e4 N/m, 50 N·s/m, μ = 0.3).
+    /// A plane with the default table's contact parameters
+    /// ([`TABLE_STIFFNESS`], [`TABLE_DAMPING`], [`TABLE_FRICTION`]).
     pub fn new(point: [f64; 3], normal: [f64; 3]) -> Self {
         Plane {
             point,
             normal: unit(normal),
-            stiffness: 2e4,
-            damping: 50.0,
-            friction: 0.3,
+            stiffness: TABLE_STIFFNESS,
+            damping: TABLE_DAMPING,
+            friction: TABLE_FRICTION,
         }
     }
 }

@@ -38,7 +38,16 @@
 
 use super::arm::{ArmModel, Link, GRAVITY};
 use super::body::RigidBody;
+use crate::error::{CoreError, Result};
 use nalgebra::{Isometry3, Vector3};
+
+/// The preset arms' names, in the order they are offered (the default first).
+pub const PRESETS: [&str; 2] = ["planar2", "spatial3"];
+
+/// Shoulder and elbow angles of the elbow-up rest pose, rad: the pitch joints
+/// of either preset at `(0.3, −1.6)` put the tip at `(0.476, 0, 0.081)`,
+/// 8 cm above the table (a yaw joint, where there is one, at 0).
+pub const REST_ELBOW_UP: [f64; 2] = [0.3, -1.6];
 
 /// Height of the shoulder (first pitch joint) above the base origin, m.
 pub const SHOULDER_HEIGHT: f64 = 0.30;
@@ -89,5 +98,28 @@ impl ArmModel {
             body: RigidBody::cylinder_z(1.5, SHOULDER_HEIGHT, 0.05),
         };
         arm(&[turret, upper_arm(Vector3::new(0.0, 0.0, SHOULDER_HEIGHT)), forearm()])
+    }
+
+    /// The preset named `name` (one of [`PRESETS`]).
+    pub fn preset(name: &str) -> Result<ArmModel> {
+        match name {
+            "planar2" => Ok(ArmModel::planar2()),
+            "spatial3" => Ok(ArmModel::spatial3()),
+            other => Err(CoreError::data(
+                "arm",
+                None,
+                format!("expected one of {}, got {other:?}", PRESETS.join(", ")),
+            )),
+        }
+    }
+
+    /// The rest pose of an arm with `n` joints: [`REST_ELBOW_UP`] on the last
+    /// two (pitch) joints, 0 on the others.
+    pub fn rest_pose(n: usize) -> Vec<f64> {
+        let mut q = vec![0.0; n];
+        for (k, v) in REST_ELBOW_UP.iter().rev().enumerate().take(n) {
+            q[n - 1 - k] = *v;
+        }
+        q
     }
 }

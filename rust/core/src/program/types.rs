@@ -1,10 +1,22 @@
 //! The task program: what a demonstration is cut into and what the executor
-//! replays (DESIGN.md § Task program). Plain data; [`TaskProgram::validate`]
-//! checks every invariant the executor relies on.
+//! replays (DESIGN.md § Task program). These types *are* the program file
+//! format (`"format": "segreplay.program"`, `"version": 1`): serde reads and
+//! writes them (unknown fields refused at every depth), the JSON Schema is
+//! generated from them ([`super::format::schema`]), and each field's doc
+//! comment is its unit and meaning there. [`TaskProgram::validate`] checks
+//! every invariant the executor relies on.
+//!
+//! Adding an optional field is one change here: declare it
+//! `#[serde(default, skip_serializing_if = "Option::is_none")] pub x: Option<T>`
+//! on the struct it belongs to (a contact segment's: [`ContactData`]).
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// Free space (position control everywhere) or contact (force control along
 /// the constrained directions).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
 pub enum SegmentKind {
     /// No contact.
     Free,
@@ -22,72 +34,85 @@ impl SegmentKind {
     }
 }
 
-/// When the executor leaves a segment.
-#[derive(Clone, Debug, PartialEq)]
+/// When the executor leaves a segment (`"type"` says which condition).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ExitCondition {
-    /// The force pushed along `direction` (unit; `f·direction`, N) rises above
+    /// The force pushed along `direction` (`f·direction`, N) rises above
     /// `threshold`: a guarded move until the surface is found.
     ForceAbove {
-        /// N, ≥ 0.
+        /// Force threshold, N (≥ 0).
+        #[schemars(range(min = 0.0))]
         threshold: f64,
-        /// Unit vector; for a touch-down, minus the next segment's normal.
+        /// Unit vector (base frame); for a touch-down, minus the next
+        /// segment's normal.
         direction: [f64; 3],
     },
-    /// The normal force falls below `threshold` (N) for `dwell` seconds: lift-off.
+    /// The normal force falls below `threshold` for `dwell` seconds: lift-off.
     ForceBelow {
-        /// N, ≥ 0.
+        /// Force threshold, N (≥ 0).
+        #[schemars(range(min = 0.0))]
         threshold: f64,
-        /// s, ≥ 0.
+        /// How long the force must stay below the threshold, s (≥ 0).
+        #[schemars(range(min = 0.0))]
         dwell: f64,
     },
     /// The segment's path has been played to its end.
     PathEnd,
-    /// A fixed duration has passed, s (> 0).
+    /// A fixed duration has passed.
     Time {
-        /// s.
+        /// Duration, s (> 0).
         duration: f64,
     },
 }
 
-/// A sampled path: times (s, increasing) and positions (m, base frame). The
-/// executor interpolates between samples.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// A sampled path: times and tool-tip positions; the executor interpolates
+/// between samples.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Path {
-    /// Times, s, strictly increasing.
+    /// Times in the demonstration, s, strictly increasing, inside the segment.
+    #[schemars(length(min = 1))]
     pub t: Vec<f64>,
-    /// Positions, m.
+    /// Tool-tip positions at those times, m, base frame (one per time).
     pub p: Vec<[f64; 3]>,
 }
 
-/// The demonstrated contact force: times (s), the magnitude pushed into the
-/// surface along the segment's normal (N, ≥ 0), and the force pushed along
-/// each constrained direction (an edge: one row per surface).
-#[derive(Clone, Debug, Default, PartialEq)]
+/// The demonstrated contact force: times, the magnitude pushed into the
+/// surface along the segment's normal, and the force pushed along each
+/// constrained direction (an edge: one row per surface).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct ForceProfile {
-    /// Times, s, strictly increasing.
+    /// Times in the demonstration, s, strictly increasing, inside the segment.
+    #[schemars(length(min = 1))]
     pub t: Vec<f64>,
-    /// Normal force pushed into the surface, N, ≥ 0.
+    /// Force pushed into the surface along the normal, N (≥ 0), one per time.
     pub force: Vec<f64>,
     /// One row per constrained direction (in the order of
-    /// `constrained_directions`), at the times `t`: the force pushed along
-    /// minus that direction (into its surface), N, ≥ 0. Row 0 equals `force`.
+    /// `constrained_directions`), one value per time: the force pushed along
+    /// minus that direction (into its surface), N (≥ 0). Row 0 equals `force`.
     pub directions: Vec<Vec<f64>>,
 }
 
-/// What a contact segment knows about the constraint.
-#[derive(Clone, Debug, PartialEq)]
+/// What a contact segment knows about the constraint (in the file, these
+/// fields sit beside the segment's own).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct ContactData {
-    /// The principal constrained direction (largest stiffness), unit, pointing
-    /// out of the surface (against the mean contact force).
+    /// The principal constrained direction (largest stiffness), unit, base
+    /// frame, pointing out of the surface (against the mean contact force).
     pub normal: [f64; 3],
     /// The constrained directions, unit and mutually orthogonal, `normal`
     /// first, each pointing against the mean contact force: one for a
     /// surface, two for an edge, three for a corner.
+    #[schemars(length(min = 1, max = 3))]
     pub constrained_directions: Vec<[f64; 3]>,
-    /// Stiffness along `normal`, N/m (`nᵀ K n`, median over the segment's
-    /// identifiable windows).
+    /// Stiffness along `normal`, N/m (≥ 0; `nᵀ K n`, median over the
+    /// segment's identifiable windows).
+    #[schemars(range(min = 0.0))]
     pub stiffness_estimate: f64,
-    /// Stiffness along each constrained direction, N/m (`dᵀ K d`).
+    /// Stiffness along each constrained direction, N/m (≥ 0; `dᵀ K d`).
     pub direction_stiffness: Vec<f64>,
     /// The constraint comes from windows that passed the estimator's
     /// identifiability test. False: none did (too short, too stiff, too light
@@ -103,8 +128,10 @@ pub struct ContactData {
     pub tangential_path: Path,
 }
 
-/// One segment of the program.
-#[derive(Clone, Debug, PartialEq)]
+/// One segment of the program. In the file: an object with `kind`,
+/// `t_start`, `t_end`, `path`, `exit` and, for a contact segment, the fields
+/// of [`ContactData`] beside them (its serde and schema: `segment_serde.rs`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Segment {
     /// Free or contact.
     pub kind: SegmentKind,
@@ -112,64 +139,86 @@ pub struct Segment {
     pub t_start: f64,
     /// End time, s (contact: the release); `t_end > t_start`.
     pub t_end: f64,
-    /// The demonstrated path (decimated).
+    /// The demonstrated path (decimated to `analysis.path_rate`).
     pub path: Path,
     /// When to leave the segment.
     pub exit: ExitCondition,
     /// Constraint data, `Some` exactly for contact segments.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub contact: Option<ContactData>,
 }
 
+/// The impedance models a program may name (`analysis.model`): constant +
+/// stiffness, + damping, + mass.
+pub const MODELS: [&str; 3] = ["K", "KB", "KBM"];
+
 /// The parameters the analysis used (thresholds as resolved from the data).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct AnalysisParams {
-    /// Contact switches on above this force, N.
+    /// Contact switches on above this force, N (≥ 0).
+    #[schemars(range(min = 0.0))]
     pub f_on: f64,
-    /// … and off below this one, N (`< f_on`).
+    /// … and off below this one, N (≥ 0, `< f_on`).
+    #[schemars(range(min = 0.0))]
     pub f_off: f64,
-    /// Minimum dwell in each contact state, s.
+    /// Minimum dwell in each contact state, s (≥ 0).
+    #[schemars(range(min = 0.0))]
     pub dwell: f64,
-    /// Impedance estimation window, s.
+    /// Impedance estimation window, s (≥ 0).
+    #[schemars(range(min = 0.0))]
     pub window: f64,
-    /// Fitted model (`"K"`, `"KB"`, `"KBM"`).
+    /// Fitted impedance model: `"K"`, `"KB"` or `"KBM"` ([`MODELS`]).
+    #[schemars(extend("enum" = ["K", "KB", "KBM"]))]
     pub model: String,
     /// A direction is constrained when its singular value exceeds this
-    /// fraction of the largest.
+    /// fraction of the largest (≥ 0).
+    #[schemars(range(min = 0.0))]
     pub constrained_ratio: f64,
-    /// Shortest stretch with one set of constrained directions, s.
+    /// Shortest stretch with one set of constrained directions, s (≥ 0).
+    #[schemars(range(min = 0.0))]
     pub min_segment: f64,
-    /// Onset/release refinement level, in force-noise standard deviations.
+    /// Onset/release refinement level, in force-noise standard deviations (≥ 0).
+    #[schemars(range(min = 0.0))]
     pub onset_sigmas: f64,
-    /// Free-space force bias removed before the analysis, N.
+    /// Free-space force bias removed before the analysis, N (base frame).
     pub force_bias: [f64; 3],
-    /// Force noise (standard deviation per axis), N.
+    /// Force noise (standard deviation per axis), N (≥ 0).
+    #[schemars(range(min = 0.0))]
     pub force_noise: f64,
-    /// Sample rate of the demonstration, Hz.
+    /// Sample rate of the demonstration, Hz (≥ 0).
+    #[schemars(range(min = 0.0))]
     pub sample_rate: f64,
-    /// Rate of the stored paths and force profiles, Hz.
+    /// Rate of the stored paths and force profiles, Hz (≥ 0).
+    #[schemars(range(min = 0.0))]
     pub path_rate: f64,
 }
 
 /// Where the program came from (filled by the caller, who knows the file).
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Source {
-    /// SHA-256 of the demonstration file, hex.
+    /// SHA-256 of the demonstration file, hex (`null`: not known).
     pub sha256: Option<String>,
-    /// The demonstration's path as given.
+    /// The demonstration's path as given (`null`: not known).
     pub path: Option<String>,
 }
 
-/// A demonstration cut into free and contact segments.
-#[derive(Clone, Debug, PartialEq)]
+/// A demonstration cut into free and contact segments. In the file, the
+/// object also carries `"format": "segreplay.program"` and `"version"`
+/// ([`super::format`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct TaskProgram {
-    /// The segments in time order, non-overlapping.
-    pub segments: Vec<Segment>,
-    /// The analysis parameters.
-    pub analysis: AnalysisParams,
+    /// Tool-tip position at the start of the demonstration, m, base frame.
+    pub start_pose: [f64; 3],
     /// The demonstration the program was made from.
     pub source: Source,
-    /// Tool-tip position at the start of the demonstration, m.
-    pub start_pose: [f64; 3],
+    /// The analysis parameters.
+    pub analysis: AnalysisParams,
+    /// The segments in time order, non-overlapping (at least one).
+    #[schemars(length(min = 1))]
+    pub segments: Vec<Segment>,
 }
 
 impl TaskProgram {

@@ -1,7 +1,7 @@
 //! [`TaskProgram::validate`]: every invariant an executor relies on, with
 //! errors that name the offending field (`segments[2].normal`).
 
-use super::types::{ContactData, ExitCondition, ForceProfile, Path, Segment, SegmentKind, TaskProgram};
+use super::types::{ContactData, ExitCondition, ForceProfile, Path, Segment, SegmentKind, TaskProgram, MODELS};
 use crate::error::{CoreError, Result};
 
 /// Largest accepted deviation of a "unit" vector's norm from 1.
@@ -233,6 +233,12 @@ impl TaskProgram {
         }
         for x in a.force_bias {
             finite("analysis.force_bias", x)?;
+        }
+        if !MODELS.contains(&a.model.as_str()) {
+            return Err(bad(
+                "analysis.model",
+                format!("expected one of {}, got {:?}", MODELS.join(", "), a.model),
+            ));
         }
         let mut prev_end = f64::NEG_INFINITY;
         for (i, s) in self.segments.iter().enumerate() {

@@ -45,8 +45,8 @@ pub fn start_pose(arm: &ArmModel, program: &TaskProgram, guess: Option<JointVect
     let n = arm.n();
     let guess = guess.unwrap_or_else(|| {
         let mut g = JointVector::zeros();
-        if n >= 2 {
-            (g[n - 2], g[n - 1]) = (0.3, -1.6);
+        for (i, q) in ArmModel::rest_pose(n).into_iter().enumerate() {
+            g[i] = q;
         }
         g
     });

@@ -400,8 +400,8 @@ struct ContactDamping {
     stiffness: f64,
 }
 
-/// Fallback when the surface's stiffness is unknown, N/m (a stiff table).
-const DEFAULT_SURFACE_STIFFNESS: f64 = 2e4;
+/// Fallback when the surface's stiffness is unknown, N/m (the default table's).
+const DEFAULT_SURFACE_STIFFNESS: f64 = crate::sim::environment::TABLE_STIFFNESS;
 
 /// Switches the controller to `stiffness` in `frame`, critically damped with
 /// the arm's apparent mass `m` at `q` along each axis; the last

@@ -4,7 +4,8 @@
 //! It sits above the [`model`](crate::model) and beside the controller,
 //! which never depends on it: the loop couples the two.
 //!
-//! - [`environment`]: compliant surfaces (stiffness, damping, friction).
+//! - [`environment`]: compliant surfaces (stiffness, damping, friction), also
+//!   the environment file format ([`environment_format`] reads and writes it).
 //! - [`contact`]: the tip–surface contact law with stick–slip friction.
 //! - [`motor`]: rotor inertia, joint spring, Karnopp friction, torque sensor.
 //! - [`sensors`]: seeded noise and bias.
@@ -19,6 +20,7 @@ pub mod config;
 pub mod contact;
 mod conv;
 pub mod environment;
+pub mod environment_format;
 pub mod motor;
 pub mod plant;
 mod rapier_arm;

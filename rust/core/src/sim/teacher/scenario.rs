@@ -9,7 +9,8 @@
 //! | `edge` | `spatial3` | 0: the table; 1: a wall `x = 0.50` (normal −x) | along the edge (y), pressing into both |
 //!
 //! The person presses into the first [`pressed_surfaces`](Scenario::pressed_surfaces)
-//! surfaces; every surface has the default table's 2e4 N/m, 50 N·s/m, μ = 0.3.
+//! surfaces; every surface has the default table's contact parameters
+//! ([`TABLE_STIFFNESS`](crate::sim::environment::TABLE_STIFFNESS), damping, friction).
 
 use crate::error::{CoreError, Result};
 use crate::model::{ArmModel, JointVector};
