@@ -14,6 +14,7 @@ it back; the classes here are typed, read-only views of what it parsed.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 from dataclasses import dataclass, field
@@ -62,6 +63,13 @@ def _array(x: Any, *shape: int) -> Array:
 
 def _triple(x: Any) -> tuple[float, float, float]:
     return (float(x[0]), float(x[1]), float(x[2]))
+
+
+def _known(cls: type, d: dict[str, Any]) -> dict[str, Any]:
+    """The members of ``d`` that are fields of the view ``cls`` (a field the core's format gains
+    later is in the JSON form, ``to_dict``, before a view has an attribute for it)."""
+    names = {f.name for f in dataclasses.fields(cls)}
+    return {k: v for k, v in d.items() if k in names}
 
 
 @dataclass(frozen=True, eq=False)
@@ -202,7 +210,7 @@ class AnalysisParameters:
 
     @classmethod
     def _view(cls, d: dict[str, Any]) -> AnalysisParameters:
-        return cls(**{**d, "force_bias": _triple(d["force_bias"])})
+        return cls(**{**_known(cls, d), "force_bias": _triple(d["force_bias"])})
 
 
 @dataclass(frozen=True)
@@ -236,7 +244,7 @@ class TaskProgram:
         return cls(
             segments=tuple(Segment._view(s) for s in d["segments"]),
             analysis=AnalysisParameters._view(d["analysis"]),
-            source=Source(**d["source"]),
+            source=Source(**_known(Source, d["source"])),
             start_pose=_array(d["start_pose"], 3),
             _program=core,
         )
