@@ -20,10 +20,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from ._schema import Array, _triple, _vec3
 from .demonstration import check_rows, check_time
 from .errors import DataError
-from .program import TaskProgram
+from .linalg import as_float64
+from .program import Array, TaskProgram
 
 __all__ = ["SegmentationAnalysis", "default_settings", "load_settings", "segment"]
 
@@ -276,15 +276,16 @@ def segment(
     if imp:
         given["impedance"] = _merge(dict(given.get("impedance") or {}), imp)
     if force_bias is not None:
-        given["force_bias"] = _triple(_vec3(list(force_bias), "force_bias"))
+        b = check_rows(np.atleast_2d(as_float64(force_bias, "force_bias")), "force_bias", 1, 3)[0]
+        given["force_bias"] = [float(b[0]), float(b[1]), float(b[2])]
     try:
         text = json.dumps(given, allow_nan=False)
     except (TypeError, ValueError) as e:
         raise DataError(f"settings: not JSON-able ({e})", "settings") from None
-    d, a = _core.segment(t, p, f, text)
+    core, a = _core.segment(t, p, f, text)
+    program = TaskProgram._of(core)
     if source is not None:
-        d["source"] = {"sha256": _sha256(source), "path": os.fspath(source)}
-    program = TaskProgram.from_dict(d)
+        program = program.with_source(_sha256(source), os.fspath(source))
     if not return_analysis:
         return program
     keys = ("constraints", "bias_source", "free_space_force", "bias_drift", "contact_surfaces")

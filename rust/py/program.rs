@@ -6,9 +6,8 @@ use pyo3::types::{PyDict, PyList};
 use segreplay::datasets::{contact_task, ContactTaskConfig, Plane};
 use segreplay::segmentation::{analyze, Analysis, AnalysisSettings};
 
-use crate::conv::{
-    check_shape, data_error, demo_arrays, f64_array, flatten, flatten33, program_dict, to_numpy, IntoPyResult,
-};
+use crate::conv::{check_shape, data_error, demo_arrays, f64_array, flatten, flatten33, to_numpy, IntoPyResult};
+use crate::format::PyProgram;
 
 fn analysis_dict<'py>(py: Python<'py>, a: Analysis, n: usize) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
@@ -38,7 +37,10 @@ fn analysis_dict<'py>(py: Python<'py>, a: Analysis, n: usize) -> PyResult<Bound<
     }
     out.set_item("contact_surfaces", surfaces)?;
     out.set_item("bias_source", a.free_space.source.as_str())?;
-    out.set_item("free_space_force", to_numpy(py, flatten(&a.free_space.baseline), &[n, 3])?)?;
+    out.set_item(
+        "free_space_force",
+        to_numpy(py, flatten(&a.free_space.baseline), &[n, 3])?,
+    )?;
     out.set_item("bias_drift", a.free_space.drift.to_vec())?;
     out.set_item("contact", to_numpy(py, a.contact, &[n])?)?;
     out.set_item("raw_contact", to_numpy(py, a.raw_contact, &[n])?)?;
@@ -51,7 +53,7 @@ fn analysis_dict<'py>(py: Python<'py>, a: Analysis, n: usize) -> PyResult<Bound<
 }
 
 /// Segmentation with the settings as JSON (any subset of the fields):
-/// `(program dict, analysis dict)`.
+/// `(program, analysis dict)`.
 #[pyfunction]
 fn segment<'py>(
     py: Python<'py>,
@@ -59,13 +61,13 @@ fn segment<'py>(
     p: &Bound<'py, PyAny>,
     f: &Bound<'py, PyAny>,
     settings: &str,
-) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+) -> PyResult<(PyProgram, Bound<'py, PyDict>)> {
     let cfg = AnalysisSettings::from_json(settings).py(py)?;
     let (t, p, f) = demo_arrays(py, t, p, f)?;
     let n = t.shape[0];
     let (t_s, p_s, f_s): (&[f64], &[f64], &[f64]) = (&t.data, &p.data, &f.data);
     let (prog, analysis) = py.detach(|| analyze(t_s, p_s, f_s, &cfg)).py(py)?;
-    Ok((program_dict(py, &prog)?, analysis_dict(py, analysis, n)?))
+    Ok((PyProgram { inner: prog }, analysis_dict(py, analysis, n)?))
 }
 
 /// The default analysis settings, as JSON.

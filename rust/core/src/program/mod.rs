@@ -1,11 +1,15 @@
-//! Task programs: the types an executor replays (DESIGN.md § Task program)
-//! and their validation. The segmentation that makes them from a
-//! demonstration is [`crate::segmentation`]; an executor that only replays
-//! programs does not pull in estimation.
+//! Task programs: the types an executor replays (DESIGN.md § Task program):
+//! [`types`] is the program file format, [`format`] reads and writes it and
+//! generates its JSON Schema, [`validate`] checks its invariants. The
+//! segmentation that makes programs from a demonstration is
+//! [`crate::segmentation`]; an executor that only replays programs does not
+//! pull in estimation.
 
+pub mod format;
+mod segment_serde;
 pub mod types;
 pub mod validate;
 
 pub use types::{
-    AnalysisParams, ContactData, ExitCondition, ForceProfile, Path, Segment, SegmentKind, Source, TaskProgram,
+    AnalysisParams, ContactData, ExitCondition, ForceProfile, Path, Segment, SegmentKind, Source, TaskProgram, MODELS,
 };

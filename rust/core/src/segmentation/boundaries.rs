@@ -98,8 +98,7 @@ pub fn refine(rec: &Recording, r: &[[f64; 3]], det: &Detection, s: &AnalysisSett
         let fit = fit_surface(rec, r, &pressed, s);
         let on_surface = |i: usize| {
             fit.as_ref().is_none_or(|f| {
-                dot(&rec.ps[i], &f.normal) - f.level
-                    <= surface_tolerance(f, rec.position_noise_along(&f.normal), s)
+                dot(&rec.ps[i], &f.normal) - f.level <= surface_tolerance(f, rec.position_noise_along(&f.normal), s)
             })
         };
         // The free-space force just outside the boundary, and its noise.

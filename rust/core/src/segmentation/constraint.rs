@@ -91,7 +91,13 @@ pub fn decide(
     // sliding leaves room for one constrained direction only).
     if let Some(p) = pooled.filter(|_| count >= 2 && !plane) {
         let e = &p.errors;
-        let se = p.constraint.directions.iter().map(|d| e.tilt_se(d)).fold(0.0, f64::max).to_degrees();
+        let se = p
+            .constraint
+            .directions
+            .iter()
+            .map(|d| e.tilt_se(d))
+            .fold(0.0, f64::max)
+            .to_degrees();
         let n = p.constraint.directions[0];
         return PartConstraint {
             directions: p.constraint.directions.clone(),
@@ -124,11 +130,13 @@ pub fn decide(
             (ok, f.normal_se_deg, (!ok).then(|| why.to_string()))
         } else {
             // A straight stroke: the stiffness must confirm the force's tilt.
-            let confirm = pooled.filter(|p| p.identified && p.constraint.directions.len() == 1).map(|p| {
-                let d = unit(&p.constraint.directions[0]);
-                let a = angle_deg(&d, &n).min(angle_deg(&d.map(|x| -x), &n));
-                (a, p.errors.tilt_se(&d).to_degrees())
-            });
+            let confirm = pooled
+                .filter(|p| p.identified && p.constraint.directions.len() == 1)
+                .map(|p| {
+                    let d = unit(&p.constraint.directions[0]);
+                    let a = angle_deg(&d, &n).min(angle_deg(&d.map(|x| -x), &n));
+                    (a, p.errors.tilt_se(&d).to_degrees())
+                });
             match confirm {
                 Some((a, k_se)) if a <= tol && sig * k_se <= tol => (true, f.normal_se_deg.max(k_se), None),
                 _ => (

@@ -58,7 +58,10 @@ pub fn pool_coplanar(rec: &Recording, r: &[[f64; 3]], parts: &mut [PartConstrain
     // The best-determined first: a pinned plane, then the smallest error.
     order.sort_by(|&x, &y| {
         let key = |k: usize| {
-            let f = parts[k].surface.as_ref().map_or((true, f64::INFINITY), |f| (!f.pinned, f.normal_se_deg));
+            let f = parts[k]
+                .surface
+                .as_ref()
+                .map_or((true, f64::INFINITY), |f| (!f.pinned, f.normal_se_deg));
             f
         };
         key(x).partial_cmp(&key(y)).unwrap_or(std::cmp::Ordering::Equal)
@@ -70,7 +73,9 @@ pub fn pool_coplanar(rec: &Recording, r: &[[f64; 3]], parts: &mut [PartConstrain
             continue;
         }
         grouped[k] = true;
-        let Some(first) = parts[k].surface.clone() else { continue };
+        let Some(first) = parts[k].surface.clone() else {
+            continue;
+        };
         let mut members = vec![k];
         let mut group = first.clone();
         for &j in &order[pos + 1..] {
@@ -78,8 +83,11 @@ pub fn pool_coplanar(rec: &Recording, r: &[[f64; 3]], parts: &mut [PartConstrain
             if grouped[j] || !fits_plane(rec, &group, m, s) {
                 continue;
             }
-            let fits: Vec<&SurfaceFit> =
-                members.iter().chain(std::iter::once(&j)).filter_map(|&x| parts[x].surface.as_ref()).collect();
+            let fits: Vec<&SurfaceFit> = members
+                .iter()
+                .chain(std::iter::once(&j))
+                .filter_map(|&x| parts[x].surface.as_ref())
+                .collect();
             if let Some(g) = fit_group(rec, r, &fits, s) {
                 members.push(j);
                 grouped[j] = true;
@@ -91,7 +99,11 @@ pub fn pool_coplanar(rec: &Recording, r: &[[f64; 3]], parts: &mut [PartConstrain
         }
         for &m in &members {
             let p = &mut parts[m];
-            let n = if dot(&group.normal, &p.directions[0]) < 0.0 { group.normal.map(|x| -x) } else { group.normal };
+            let n = if dot(&group.normal, &p.directions[0]) < 0.0 {
+                group.normal.map(|x| -x)
+            } else {
+                group.normal
+            };
             p.directions = vec![n];
             p.normal_se_deg = group.normal_se_deg;
             p.identified = true;

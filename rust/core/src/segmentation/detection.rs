@@ -127,6 +127,16 @@ pub fn surface_tolerance(fit: &SurfaceFit, noise_along: f64, s: &AnalysisSetting
         + fit.penetration
 }
 
+/// Contacts cut where the tool left their surfaces.
+struct SurfaceSplit {
+    /// The on-surface runs of every contact.
+    contacts: Vec<(usize, usize)>,
+    /// Per sample of a contact or a free neighbour: off that contact's surface.
+    off: Vec<Option<bool>>,
+    /// Each contact's surface and off-surface height.
+    surfaces: Vec<(SurfaceFit, f64)>,
+}
+
 /// Splits each contact where the tool is off its surface: the surface of
 /// the contact's firmly pressed samples, the tool farther above it than
 /// [`surface_tolerance`]. Also reports whether a sample is off the surface
@@ -137,7 +147,7 @@ fn split_off_surface(
     contacts: &[(usize, usize)],
     dwell: usize,
     s: &AnalysisSettings,
-) -> (Vec<(usize, usize)>, Vec<Option<bool>>, Vec<(SurfaceFit, f64)>) {
+) -> SurfaceSplit {
     let n = rec.len();
     let mut off: Vec<Option<bool>> = vec![None; n];
     let mut out = Vec::new();
@@ -160,10 +170,19 @@ fn split_off_surface(
             *o = Some(o.unwrap_or(false) || above);
         }
         let on: Vec<bool> = (a..=b).map(|i| height(i) <= tol).collect();
-        out.extend(runs(&on).into_iter().map(|(x, y)| (a + x, a + y)).filter(|&(x, y)| y + 1 - x >= dwell));
+        out.extend(
+            runs(&on)
+                .into_iter()
+                .map(|(x, y)| (a + x, a + y))
+                .filter(|&(x, y)| y + 1 - x >= dwell),
+        );
         surfaces.push((fit, tol));
     }
-    (out, off, surfaces)
+    SurfaceSplit {
+        contacts: out,
+        off,
+        surfaces,
+    }
 }
 
 /// The first guess of the free-space force: in every block of
@@ -177,7 +196,11 @@ fn quiet_guess(rec: &Recording, s: &AnalysisSettings) -> FreeSpaceForce {
     let mut quiet = vec![false; n];
     for start in (0..n).step_by(block) {
         let end = (start + block).min(n);
-        let (start, end) = if end - start < block / 2 && start > 0 { (n.saturating_sub(block), n) } else { (start, end) };
+        let (start, end) = if end - start < block / 2 && start > 0 {
+            (n.saturating_sub(block), n)
+        } else {
+            (start, end)
+        };
         let mut m = mags[start..end].to_vec();
         let level = quantile(&mut m, s.quiet_fraction);
         for i in start..end {
@@ -213,7 +236,11 @@ pub fn detect(rec: &Recording, s: &AnalysisSettings) -> Detection {
             .unwrap_or_else(|| (s.on_noise_sigmas * noise).max(s.on_scale_fraction * scale).max(1e-9));
         let f_off = s.f_off.unwrap_or(s.off_fraction * f_on);
         let raw = hysteresis_intervals(&m, f_on, f_off, dwell);
-        let (contacts, off, surfaces) = split_off_surface(rec, &r, &raw, dwell, s);
+        let SurfaceSplit {
+            contacts,
+            off,
+            surfaces,
+        } = split_off_surface(rec, &r, &raw, dwell, s);
         let det = Detection {
             contacts,
             raw,
@@ -224,13 +251,19 @@ pub fn detect(rec: &Recording, s: &AnalysisSettings) -> Detection {
             scale,
             surfaces,
         };
-        if !measured || last.as_ref().is_some_and(|l| l.contacts == det.contacts && l.raw == det.raw) {
+        if !measured
+            || last
+                .as_ref()
+                .is_some_and(|l| l.contacts == det.contacts && l.raw == det.raw)
+        {
             return det;
         }
         // Free space: away from every contact (and its transients), below f_off.
         let mut free = vec![true; n];
         for &(a, b) in det.raw.iter().chain(&det.contacts) {
-            free[a.saturating_sub(margin)..=(b + margin).min(n - 1)].iter_mut().for_each(|x| *x = false);
+            free[a.saturating_sub(margin)..=(b + margin).min(n - 1)]
+                .iter_mut()
+                .for_each(|x| *x = false);
         }
         for (x, &mi) in free.iter_mut().zip(&m) {
             *x &= mi < f_off;
@@ -263,7 +296,7 @@ pub fn detect(rec: &Recording, s: &AnalysisSettings) -> Detection {
         .unwrap_or_else(|| (s.on_noise_sigmas * noise).max(s.on_scale_fraction * scale).max(1e-9));
     let f_off = s.f_off.unwrap_or(s.off_fraction * f_on);
     let raw = hysteresis_intervals(&m, f_on, f_off, dwell);
-    let (contacts, _, surfaces) = split_off_surface(rec, &r, &raw, dwell, s);
+    let SurfaceSplit { contacts, surfaces, .. } = split_off_surface(rec, &r, &raw, dwell, s);
     Detection {
         contacts,
         raw,

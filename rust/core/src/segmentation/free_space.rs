@@ -116,7 +116,11 @@ impl FreeSpaceForce {
             for k in 0..centres.len() - 1 {
                 let (c0, c1) = (centres[k], centres[k + 1]);
                 for (i, x) in base.iter_mut().enumerate().take(c1 + 1).skip(c0) {
-                    let s = if c1 > c0 { (i - c0) as f64 / (c1 - c0) as f64 } else { 0.0 };
+                    let s = if c1 > c0 {
+                        (i - c0) as f64 / (c1 - c0) as f64
+                    } else {
+                        0.0
+                    };
                     *x = std::array::from_fn(|d| levels[k][d] + s * (levels[k + 1][d] - levels[k][d]));
                 }
             }

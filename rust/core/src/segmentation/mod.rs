@@ -159,7 +159,14 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], s: &AnalysisSettings) -> Result<
             segments.push(free_segment(t, &rec.p, prev, a, step));
         }
         for part in contact_parts {
-            segments.push(contact_segment(t, &rec.p, &r, (part.start, part.end), &part.constraint, step));
+            segments.push(contact_segment(
+                t,
+                &rec.p,
+                &r,
+                (part.start, part.end),
+                &part.constraint,
+                step,
+            ));
         }
         prev = contact_parts.last().map_or(a, |x| x.end);
     }

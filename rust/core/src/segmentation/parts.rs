@@ -105,7 +105,11 @@ impl PartCtx<'_> {
     fn part(&self, a: usize, b: usize, svds: &[Option<WindowSvd>], windows_identified: bool) -> Part {
         let pooled = pooled_constraint(&self.pool, (a, b), &self.pool_settings);
         let m = self.rec.smoothing;
-        let idx: Vec<usize> = if b >= a + 4 * m { (a + m..=b - m).collect() } else { (a..=b).collect() };
+        let idx: Vec<usize> = if b >= a + 4 * m {
+            (a + m..=b - m).collect()
+        } else {
+            (a..=b).collect()
+        };
         let surface = fit_surface(self.rec, self.r, &idx, self.settings);
         let inner: Vec<usize> = (a..=b).filter(|&i| svds[i].is_some()).collect();
         let agg = || aggregate(svds, self.windows.k, &inner, 1);
@@ -141,7 +145,11 @@ impl PartCtx<'_> {
             .iter()
             .enumerate()
             .map(|(j, r)| {
-                let start = if j == 0 { a } else { (idx[runs[j - 1].1] + idx[r.0]) / 2 + 1 };
+                let start = if j == 0 {
+                    a
+                } else {
+                    (idx[runs[j - 1].1] + idx[r.0]) / 2 + 1
+                };
                 let end = runs.get(j + 1).map_or(b, |nx| (idx[r.1] + idx[nx.0]) / 2);
                 (start, end)
             })
@@ -150,7 +158,8 @@ impl PartCtx<'_> {
             spans.push((a, b));
         }
         let mut parts: Vec<Part> = spans.iter().map(|&(x, y)| self.part(x, y, svds, identified)).collect();
-        while let Some(j) = (1..parts.len()).find(|&j| same_surface(&parts[j - 1].constraint, &parts[j].constraint, s)) {
+        while let Some(j) = (1..parts.len()).find(|&j| same_surface(&parts[j - 1].constraint, &parts[j].constraint, s))
+        {
             let (x, y) = (parts[j - 1].start, parts[j].end);
             parts[j - 1] = self.part(x, y, svds, identified);
             parts.remove(j);

@@ -131,8 +131,6 @@ impl FitErrors {
     }
 }
 
-
-
 /// The samples of `a..=b` (less the margin) that enter the fit, each with
 /// its force `g` (bias removed; friction removed when sliding).
 fn samples(
@@ -316,7 +314,9 @@ fn pooled_fit(r: &PoolInput, span: (usize, usize), s: &PoolSettings, allow_slidi
         let across: M3 = std::array::from_fn(|a| std::array::from_fn(|b| f64::from(a == b) - d[a] * d[b]));
         let widest = svd3(&mat_mul(&mat_mul(&across, &pinv3), &across)).s[0].max(0.0);
         let se = (quad(&resid, d).max(0.0) * widest / n_eff).sqrt();
-        kd > 0.0 && dot(d, &u).abs() >= std::f64::consts::FRAC_1_SQRT_2 && s.significance * se <= s.tilt_tolerance.tan() * kd
+        kd > 0.0
+            && dot(d, &u).abs() >= std::f64::consts::FRAC_1_SQRT_2
+            && s.significance * se <= s.tilt_tolerance.tan() * kd
     };
     let mut soft_shown = true; // the direction after the accepted ones is confidently soft
     for c in (1..=nr.min(3)).rev() {

@@ -270,7 +270,11 @@ impl AnalysisSettings {
         }
         if let (Some(on), Some(off)) = (s.f_on, s.f_off) {
             if off >= on {
-                return Err(CoreError::data("f_off", None, format!("must be < f_on = {on}, got {off}")));
+                return Err(CoreError::data(
+                    "f_off",
+                    None,
+                    format!("must be < f_on = {on}, got {off}"),
+                ));
             }
         }
         if let Some(b) = s.force_bias {

@@ -247,9 +247,9 @@ pub fn fit_surface_with(
 fn zero_force_level(pairs: &[(f64, f64)]) -> (f64, f64, f64) {
     let n = pairs.len().max(1) as f64;
     let (fm, hm) = pairs.iter().fold((0.0, 0.0), |(a, b), &(f, h)| (a + f / n, b + h / n));
-    let (sfh, sff) = pairs
-        .iter()
-        .fold((0.0, 0.0), |(a, b), &(f, h)| (a + (f - fm) * (h - hm), b + (f - fm).powi(2)));
+    let (sfh, sff) = pairs.iter().fold((0.0, 0.0), |(a, b), &(f, h)| {
+        (a + (f - fm) * (h - hm), b + (f - fm).powi(2))
+    });
     let c = if sff > 0.0 { (-sfh / sff).max(0.0) } else { 0.0 };
     let mut res: Vec<f64> = pairs.iter().map(|&(f, h)| h - (hm - c * (f - fm))).collect();
     let mid = quantile(&mut res, 0.5);

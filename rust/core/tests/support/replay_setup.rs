@@ -10,9 +10,9 @@ use segreplay::control::SafetyLimits;
 use segreplay::datasets::{contact_task, ContactTaskConfig, Plane};
 use segreplay::model::{ArmModel, JointVector};
 use segreplay::program::TaskProgram;
-use segreplay::segmentation::{segment, AnalysisSettings};
 use segreplay::replay::{replay, start_pose, ReplayConfig, ReplayMode, ReplaySetup};
 use segreplay::rollout::Trace;
+use segreplay::segmentation::{segment, AnalysisSettings};
 use segreplay::sim::{Environment, MotorParams, Plant, PlantConfig, Surface};
 
 /// The demonstrated table: z = 0, 2e4 N/m, 50 N·s/m, μ = 0.3.
