@@ -148,11 +148,15 @@ class Segment:
     stiffness_estimate : float
         N/m along ``normal``; ``direction_stiffness`` (c,) along each direction.
     identified : bool
-        The constraint comes from windows that passed the estimator's
-        identifiability test. False: none did (too short, too stiff, too light
-        a push, too noisy); the directions then come from full-rank but weakly
-        excited windows (stiffness biased low by errors in variables) or,
-        failing those, from the mean force (stiffness 0).
+        The data pin the normal (within the analysis's ``normal_tolerance_deg``
+        at ``significance_sigmas`` standard errors). False: the normal is the
+        fallback (the push with the sliding friction removed) and
+        ``unidentified_reason`` says why.
+    unidentified_reason : str or None
+    normal_std_err_deg : float or None
+        Standard error of the normal's direction, degrees.
+    stiffness_interval : (low, high) or None
+        95 % confidence interval of ``stiffness_estimate``, N/m.
     force_profile : ForceProfile
     tangential_path : Path
         ``path`` with its components along the constrained directions fixed at their mean.
@@ -170,6 +174,9 @@ class Segment:
     identified: bool | None = None
     force_profile: ForceProfile | None = None
     tangential_path: Path | None = None
+    unidentified_reason: str | None = None
+    normal_std_err_deg: float | None = None
+    stiffness_interval: tuple[float, float] | None = None
 
     @classmethod
     def _view(cls, d: dict[str, Any]) -> Segment:
@@ -185,7 +192,14 @@ class Segment:
             identified=d["identified"],
             force_profile=ForceProfile._view(d["force_profile"]),
             tangential_path=Path._view(d["tangential_path"]),
+            unidentified_reason=d.get("unidentified_reason"),
+            normal_std_err_deg=d.get("normal_std_err_deg"),
+            stiffness_interval=None if d.get("stiffness_interval") is None else _pair(d["stiffness_interval"]),
         )
+
+
+def _pair(v: Any) -> tuple[float, float]:
+    return (float(v[0]), float(v[1]))
 
 
 @dataclass(frozen=True)
@@ -207,10 +221,14 @@ class AnalysisParameters:
     force_noise: float
     sample_rate: float
     path_rate: float
+    bias_source: str | None = None
+    bias_drift: tuple[float, float, float] | None = None
+    settings: dict[str, Any] | None = None
 
     @classmethod
     def _view(cls, d: dict[str, Any]) -> AnalysisParameters:
-        return cls(**{**_known(cls, d), "force_bias": _triple(d["force_bias"])})
+        drift = None if d.get("bias_drift") is None else _triple(d["bias_drift"])
+        return cls(**{**_known(cls, d), "force_bias": _triple(d["force_bias"]), "bias_drift": drift})
 
 
 @dataclass(frozen=True)

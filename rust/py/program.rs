@@ -17,7 +17,7 @@ fn analysis_dict<'py>(py: Python<'py>, a: Analysis, n: usize) -> PyResult<Bound<
         d.set_item("identified", c.identified)?;
         d.set_item("unidentified_reason", c.reason.clone())?;
         d.set_item("normal_std_err_deg", c.normal_se_deg)?;
-        d.set_item("stiffness_interval", c.stiffness_interval.to_vec())?;
+        d.set_item("stiffness_interval", c.stiffness_interval.map(|x| x.to_vec()))?;
         constraints.append(d)?;
     }
     out.set_item("constraints", constraints)?;

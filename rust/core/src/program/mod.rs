@@ -11,5 +11,5 @@ pub mod types;
 pub mod validate;
 
 pub use types::{
-    AnalysisParams, ContactData, ExitCondition, ForceProfile, Path, Segment, SegmentKind, Source, TaskProgram, MODELS,
+    AnalysisParams, BiasSource, ContactData, ExitCondition, ForceProfile, Path, Segment, SegmentKind, Source, TaskProgram, MODELS,
 };

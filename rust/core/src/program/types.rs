@@ -114,13 +114,27 @@ pub struct ContactData {
     pub stiffness_estimate: f64,
     /// Stiffness along each constrained direction, N/m (≥ 0; `dᵀ K d`).
     pub direction_stiffness: Vec<f64>,
-    /// The constraint comes from windows that passed the estimator's
-    /// identifiability test. False: none did (too short, too stiff, too light
-    /// a push or too noisy); the directions then come from full-rank but
-    /// weakly excited windows, whose stiffness is biased low by errors in
-    /// variables, or — without those either — from the mean force alone,
-    /// with stiffness 0.
+    /// The data identify the constraint: the normal is pinned within the
+    /// analysis's `normal_tolerance_deg` at `significance_sigmas` standard
+    /// errors (by a sliding path that spans the surface, a coplanar
+    /// neighbour, or a stiffness that confirms the push). False: the normal
+    /// is the best physically justified fallback (the push with the
+    /// friction along the sliding velocity removed) and
+    /// `unidentified_reason` says why.
     pub identified: bool,
+    /// Why the constraint is not identified (a short sentence), absent when
+    /// it is.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unidentified_reason: Option<String>,
+    /// Standard error of the normal's direction, degrees (≥ 0; the larger of
+    /// its two tilts, from the fit's own residuals; 90 when unknown).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 0.0, max = 90.0))]
+    pub normal_std_err_deg: Option<f64>,
+    /// 95 % confidence interval of `stiffness_estimate`, N/m (`[low, high]`,
+    /// `0 ≤ low ≤ high`; from the stiffness fit's residuals).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness_interval: Option<[f64; 2]>,
     /// The demonstrated force, along the normal and per constrained direction.
     pub force_profile: ForceProfile,
     /// The path with its components along the constrained directions
@@ -192,6 +206,42 @@ pub struct AnalysisParams {
     /// Rate of the stored paths and force profiles, Hz (≥ 0).
     #[schemars(range(min = 0.0))]
     pub path_rate: f64,
+    /// Where the removed free-space force came from: `free_space` (measured
+    /// on the recording's free parts), `given` (`force_bias`), or `none`
+    /// (nothing removed: no free space was measured, a recording cut to the
+    /// contact, or the force used as recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bias_source: Option<BiasSource>,
+    /// How much the free-space force changed from the first free part to the
+    /// last, N (removed linearly across the contacts between them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bias_drift: Option<[f64; 3]>,
+    /// Every analysis setting used (`segreplay schema settings`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settings: Option<crate::segmentation::AnalysisSettings>,
+}
+
+/// Where the removed free-space force came from (`analysis.bias_source`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum BiasSource {
+    /// Measured on the recording's free parts.
+    FreeSpace,
+    /// Given by the user (`force_bias`).
+    Given,
+    /// None removed.
+    None,
+}
+
+impl BiasSource {
+    /// The JSON spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            BiasSource::FreeSpace => "free_space",
+            BiasSource::Given => "given",
+            BiasSource::None => "none",
+        }
+    }
 }
 
 /// Where the program came from (filled by the caller, who knows the file).

@@ -183,6 +183,24 @@ fn contact(field: &str, c: &ContactData, seg: &Segment) -> Result<()> {
     for (i, &k) in c.direction_stiffness.iter().enumerate() {
         nonneg(&format!("{field}.direction_stiffness[{i}]"), k)?;
     }
+    if let Some(se) = c.normal_std_err_deg {
+        nonneg(&format!("{field}.normal_std_err_deg"), se)?;
+        if se > 90.0 {
+            return Err(bad(&format!("{field}.normal_std_err_deg"), format!("must be <= 90, got {se}")));
+        }
+    }
+    if let Some([lo, hi]) = c.stiffness_interval {
+        let f = format!("{field}.stiffness_interval");
+        nonneg(&f, lo)?;
+        nonneg(&f, hi)?;
+        if lo > hi {
+            return Err(bad(&f, format!("low {lo} above high {hi}")));
+        }
+    }
+    if c.identified && c.unidentified_reason.is_some() {
+        let f = format!("{field}.unidentified_reason");
+        return Err(bad(&f, "given for an identified constraint"));
+    }
     force_profile(
         &format!("{field}.force_profile"),
         &c.force_profile,

@@ -39,8 +39,9 @@ pub struct PartConstraint {
     pub directions: Vec<[f64; 3]>,
     /// Stiffness along each, N/m.
     pub stiffness: Vec<f64>,
-    /// 95 % confidence interval of the stiffness along the normal, N/m.
-    pub stiffness_interval: [f64; 2],
+    /// 95 % confidence interval of the stiffness along the normal, N/m
+    /// (`None` without a stiffness fit).
+    pub stiffness_interval: Option<[f64; 2]>,
     /// Standard error of the normal's tilt, degrees.
     pub normal_se_deg: f64,
     /// The data identify the constraint (module docs).
@@ -65,13 +66,10 @@ pub fn span_angle_deg(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn interval(k: f64, se: f64) -> [f64; 2] {
+/// The 95 % interval `k ± 1.96 se`, clipped at 0 (`None` if `se` is not finite).
+pub fn interval(k: f64, se: f64) -> Option<[f64; 2]> {
     let half = 1.96 * se;
-    if half.is_finite() {
-        [(k - half).max(0.0), k + half]
-    } else {
-        [0.0, f64::MAX]
-    }
+    (half.is_finite() && k.is_finite()).then(|| [(k - half).max(0.0), (k + half).max(0.0)])
 }
 
 /// The constraint of a part from its stiffness fit (`pooled`), its surface
@@ -87,37 +85,37 @@ pub fn decide(
     let sig = s.significance_sigmas;
     let count = pooled.map_or(1, |p| p.constraint.directions.len());
     let plane = surface.is_some_and(|f| f.sliding && f.pinned);
-    // An edge or a corner: the stiffness fit's directions (a plane of
-    // sliding leaves room for one constrained direction only).
-    if let Some(p) = pooled.filter(|_| count >= 2 && !plane) {
+    // An edge or a corner: the stiffness fit's directions, when they are
+    // identified and pinned (a plane of sliding leaves room for one
+    // constrained direction only; an unpinned second direction is friction
+    // or a compliant tool's cross-coupling, not a second surface).
+    let edge_se = |p: &Pooled| {
         let e = &p.errors;
-        let se = p
-            .constraint
-            .directions
-            .iter()
-            .map(|d| e.tilt_se(d))
-            .fold(0.0, f64::max)
-            .to_degrees();
+        p.constraint.directions.iter().map(|d| e.tilt_se(d)).fold(0.0, f64::max).to_degrees()
+    };
+    if let Some(p) = pooled.filter(|p| count >= 2 && !plane && p.identified && sig * edge_se(p) <= tol) {
+        let e = &p.errors;
+        let se = edge_se(p);
         let n = p.constraint.directions[0];
         return PartConstraint {
             directions: p.constraint.directions.clone(),
             stiffness: p.constraint.stiffness.clone(),
             stiffness_interval: interval(p.constraint.stiffness[0], e.stiffness_se(&n)),
             normal_se_deg: se,
-            identified: p.identified,
-            reason: (!p.identified).then(|| "a constrained direction did not move beyond the position noise".into()),
+            identified: true,
+            reason: None,
             conclusive: p.conclusive,
             surface: surface.cloned(),
             errors: pooled.map(|p| p.errors.clone()),
         };
     }
-    let stiff_of = |n: &[f64; 3]| -> ([f64; 2], f64) {
+    let stiff_of = |n: &[f64; 3]| -> (Option<[f64; 2]>, f64) {
         match pooled {
             Some(p) => {
                 let k = p.errors.stiffness(n).max(0.0);
                 (interval(k, p.errors.stiffness_se(n)), k)
             }
-            None => ([0.0, f64::MAX], 0.0),
+            None => (None, 0.0),
         }
     };
     let conclusive = pooled.is_none_or(|p| p.conclusive) || plane;
@@ -158,18 +156,18 @@ pub fn decide(
             errors: pooled.map(|p| p.errors.clone()),
         };
     }
-    // A press (no sliding): the stiffness fit's single direction.
+    // A press (no sliding): the stiffness fit's first direction.
     if let Some(p) = pooled {
         let n = p.constraint.directions[0];
         let (ci, k) = stiff_of(&n);
+        let ok = p.identified && count == 1;
         return PartConstraint {
             directions: vec![n],
             stiffness: vec![k],
             stiffness_interval: ci,
             normal_se_deg: p.errors.tilt_se(&n).to_degrees(),
-            identified: p.identified,
-            reason: (!p.identified)
-                .then(|| "a press whose motion does not pin the normal: the push direction".to_string()),
+            identified: ok,
+            reason: (!ok).then(|| "a press whose motion does not pin the normal: the push direction".to_string()),
             conclusive,
             surface: surface.cloned(),
             errors: pooled.map(|p| p.errors.clone()),
@@ -179,7 +177,7 @@ pub fn decide(
     match (aggregate, surface) {
         (Some(c), _) => PartConstraint {
             normal_se_deg: 90.0,
-            stiffness_interval: [0.0, f64::MAX],
+            stiffness_interval: None,
             directions: c.directions,
             stiffness: c.stiffness,
             identified: windows_identified,
@@ -191,7 +189,7 @@ pub fn decide(
         (None, Some(f)) => PartConstraint {
             directions: vec![f.push],
             stiffness: vec![0.0],
-            stiffness_interval: [0.0, f64::MAX],
+            stiffness_interval: None,
             normal_se_deg: 90.0,
             identified: false,
             reason: Some("no stiffness could be fitted: the push direction".into()),
@@ -202,7 +200,7 @@ pub fn decide(
         (None, None) => PartConstraint {
             directions: vec![[0.0, 0.0, 1.0]],
             stiffness: vec![0.0],
-            stiffness_interval: [0.0, f64::MAX],
+            stiffness_interval: None,
             normal_se_deg: 90.0,
             identified: false,
             reason: Some("no usable samples: the normal is unknown".into()),

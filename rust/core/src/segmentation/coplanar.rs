@@ -6,11 +6,12 @@
 //! the other words can. Single-surface contact parts whose firmly pressed
 //! samples lie on another part's plane — their median height off it within
 //! the [`surface_tolerance`] of both bands, and, where a part pins its own
-//! normal, that normal within `normal_tolerance_deg` or the combined
-//! standard errors (`significance_sigmas`) — are grouped, and each group is
+//! normal, that normal within `new_surface_deg` or the combined standard
+//! errors (`significance_sigmas`) — are grouped, and each group is
 //! fitted once with a common plane (not each contact about its own centre:
-//! the distance between the contacts is what pins the tilt). A group's fit
-//! replaces its members' normals only where it pins the plane.
+//! the distance between the contacts is what sharpens the tilt). A group's
+//! fit replaces its members' normals where some member's own sliding path
+//! pins its plane.
 
 use super::constraint::PartConstraint;
 use super::detection::{quantile, surface_tolerance};
@@ -37,13 +38,18 @@ fn fit_group(rec: &Recording, r: &[[f64; 3]], fits: &[&SurfaceFit], s: &Analysis
 fn fits_plane(rec: &Recording, g: &SurfaceFit, m: &SurfaceFit, s: &AnalysisSettings) -> bool {
     let noise = rec.position_noise_along(&g.normal);
     let tol = surface_tolerance(if g.band >= m.band { g } else { m }, noise, s);
+    if std::env::var("SEGREPLAY_DEBUG").is_ok() {
+        eprintln!("fits: off {} tol {} pinned {} angle {} se {} {}", median_height(rec, &m.samples, &g.normal) - g.level, tol, m.pinned, angle_deg(&m.normal, &g.normal), m.normal_se_deg, g.normal_se_deg);
+    }
     if (median_height(rec, &m.samples, &g.normal) - g.level).abs() > tol {
         return false;
     }
+    // Two planes that pin their normals are one unless they turn by more
+    // than a new surface does, significantly (as inside one contact).
     if m.pinned {
         let a = angle_deg(&m.normal, &g.normal);
         let se = m.normal_se_deg.hypot(g.normal_se_deg);
-        return a <= s.normal_tolerance_deg.max(s.significance_sigmas * se);
+        return a <= s.new_surface_deg.max(s.significance_sigmas * se);
     }
     true
 }
@@ -94,7 +100,13 @@ pub fn pool_coplanar(rec: &Recording, r: &[[f64; 3]], parts: &mut [PartConstrain
                 group = g;
             }
         }
-        if members.len() < 2 || !group.pinned || s.significance_sigmas * group.normal_se_deg > s.normal_tolerance_deg {
+        if std::env::var("SEGREPLAY_DEBUG").is_ok() {
+            eprintln!("group {:?} pinned {} se {} n {:?}", members, group.pinned, group.normal_se_deg, group.normal);
+        }
+        // The group pins its plane when a member's own path does (the fit of
+        // several contacts only sharpens it).
+        let pinned = members.iter().any(|&m| parts[m].surface.as_ref().is_some_and(|f| f.pinned));
+        if members.len() < 2 || !pinned || s.significance_sigmas * group.normal_se_deg > s.normal_tolerance_deg {
             continue;
         }
         for &m in &members {
@@ -110,9 +122,8 @@ pub fn pool_coplanar(rec: &Recording, r: &[[f64; 3]], parts: &mut [PartConstrain
             p.reason = None;
             if let Some(e) = &p.errors {
                 let k = e.stiffness(&n).max(0.0);
-                let half = 1.96 * e.stiffness_se(&n);
                 p.stiffness = vec![k];
-                p.stiffness_interval = [(k - half).max(0.0), k + half];
+                p.stiffness_interval = super::constraint::interval(k, e.stiffness_se(&n));
             }
             changed += 1;
         }

@@ -113,18 +113,10 @@ pub struct Detection {
     pub surfaces: Vec<(SurfaceFit, f64)>,
 }
 
-/// How far above a surface's level the tool may be and still touch it, m:
-/// the fit's own band (`surface_band_factor` times its 95 % residual), at
-/// least `surface_band_noise_sigmas` position-noise σ and
-/// `surface_lift_fraction` of its extent along the surface, plus the
-/// penetration at its typical force (the level is extrapolated to zero
-/// force, which a lighter touch approaches from below only approximately).
+/// How far above a surface's level the tool may be and still touch it, m
+/// ([`SurfaceFit::tolerance`]).
 pub fn surface_tolerance(fit: &SurfaceFit, noise_along: f64, s: &AnalysisSettings) -> f64 {
-    (s.surface_band_factor * fit.band)
-        .max(s.surface_band_noise_sigmas * noise_along)
-        .max(s.surface_lift_fraction * fit.extent)
-        .max(1e-9)
-        + fit.penetration
+    fit.tolerance(noise_along, s)
 }
 
 /// Contacts cut where the tool left their surfaces.
@@ -169,7 +161,15 @@ fn split_off_surface(
             let above = height(i) > tol;
             *o = Some(o.unwrap_or(false) || above);
         }
-        let on: Vec<bool> = (a..=b).map(|i| height(i) <= tol).collect();
+        // Off the surface only for at least `min_segment`: a shorter lift is
+        // a touch that varied (a compliant tool's light moment), not a departure.
+        let mut on: Vec<bool> = (a..=b).map(|i| height(i) <= tol).collect();
+        let shortest = rec.samples(s.min_segment, 1);
+        for (x, y) in runs(&on.iter().map(|&o| !o).collect::<Vec<bool>>()) {
+            if y + 1 - x < shortest {
+                on[x..=y].iter_mut().for_each(|o| *o = true);
+            }
+        }
         out.extend(
             runs(&on)
                 .into_iter()

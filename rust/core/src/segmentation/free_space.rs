@@ -13,30 +13,7 @@
 
 use super::detection::{quantile, runs};
 use super::settings::FreeSpaceModel;
-
-/// Where the removed free-space force came from (the program's
-/// `analysis.bias_source`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum BiasSource {
-    /// Measured on the recording's free parts.
-    FreeSpace,
-    /// Given by the user (`force_bias`).
-    Given,
-    /// None removed: no free space was measured, or the model is `none`.
-    None,
-}
-
-impl BiasSource {
-    /// The JSON spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            BiasSource::FreeSpace => "free_space",
-            BiasSource::Given => "given",
-            BiasSource::None => "none",
-        }
-    }
-}
+pub use crate::program::BiasSource;
 
 /// The free-space force along a recording.
 #[derive(Clone, Debug, PartialEq)]

@@ -90,7 +90,7 @@ pub struct AnalysisSettings {
     /// … and than this fraction of the contact's RMS excursion along the
     /// surface: a lift small against the path (a compliant tool's light
     /// touch, a curved part under a flat fit) is a touch that varied, not a
-    /// departure. Default 0.1.
+    /// departure. Default 0.2.
     pub surface_lift_fraction: f64,
 
     // ---- boundaries
@@ -181,7 +181,7 @@ impl Default for AnalysisSettings {
             baseline_edge: 0.3,
             surface_band_factor: 3.0,
             surface_band_noise_sigmas: 6.0,
-            surface_lift_fraction: 0.1,
+            surface_lift_fraction: 0.2,
             onset_sigmas: 4.0,
             onset_wander_factor: 3.0,
             onset_reference: 0.3,

@@ -205,14 +205,34 @@ pub fn fit_surface_with(
     // compliant contact or tool removed), and the band of their residuals.
     let mut mags: Vec<f64> = idx.iter().map(|&i| norm(&r[i])).collect();
     let med = quantile(&mut mags, 0.5);
-    let pressed: Vec<(f64, f64)> = idx
+    let pairs: Vec<(f64, f64, bool)> = idx
         .iter()
-        .filter(|&&i| norm(&r[i]) >= med)
-        .map(|&i| (-dot(&r[i], &n), dot(&rec.ps[i], &n)))
+        .map(|&i| (-dot(&r[i], &n), dot(&rec.ps[i], &n), norm(&r[i]) >= med))
         .collect();
-    let (level, band, compliance) = zero_force_level(&pressed);
-    let mut forces: Vec<f64> = pressed.iter().map(|x| x.0).collect();
-    let penetration = compliance * quantile(&mut forces, 0.5).max(0.0);
+    let extent = (cpp[0][0] + cpp[1][1] + cpp[2][2] - quad(&cpp, &n)).max(0.0).sqrt();
+    let mut forces: Vec<f64> = pairs.iter().filter(|x| x.2).map(|x| x.0).collect();
+    let f_med = quantile(&mut forces, 0.5).max(0.0);
+    let noise_n = rec.position_noise_along(&n);
+    // The pressed samples first; then every sample on that surface (a wider
+    // range of force pins the compliance: the light touches near the onset
+    // and the release), twice.
+    let pressed: Vec<(f64, f64)> = pairs.iter().filter(|x| x.2).map(|x| (x.0, x.1)).collect();
+    let (mut level, mut band, mut compliance) = zero_force_level(&pressed);
+    for _ in 0..2 {
+        let tol = tolerance(band, compliance * f_med, extent, noise_n, s);
+        let on: Vec<(f64, f64)> = pairs
+            .iter()
+            .filter(|x| x.1 - (level - compliance * x.0) <= tol)
+            .map(|x| (x.0, x.1))
+            .collect();
+        if on.len() < pressed.len() {
+            break;
+        }
+        let (l, _, c) = zero_force_level(&on);
+        let mut res: Vec<f64> = pressed.iter().map(|&(f, h)| (h - (l - c * f)).abs()).collect();
+        (level, band, compliance) = (l, quantile(&mut res, 0.95), c);
+    }
+    let penetration = compliance * f_med;
     // Pinned: the second excursion across n against the excursion along the push.
     let across = {
         let pr = projector(&[n]);
@@ -221,7 +241,6 @@ pub fn fit_surface_with(
         sym_eigen(&c).0[1].max(0.0).sqrt()
     };
     let along_push = quad(&cpp, &push).max(0.0).sqrt();
-    let extent = (cpp[0][0] + cpp[1][1] + cpp[2][2] - quad(&cpp, &n)).max(0.0).sqrt();
     let pinned = across >= s.plane_ratio * along_push.max(snr * rec.position_noise_along(&push));
     Some(SurfaceFit {
         normal: n,
@@ -238,6 +257,28 @@ pub fn fit_surface_with(
         samples: idx.to_vec(),
         slide: slide.to_vec(),
     })
+}
+
+/// How far above a surface's level the tool may be and still touch it, m:
+/// the fit's own band (`surface_band_factor` times its 95 % residual), at
+/// least `surface_band_noise_sigmas` position-noise σ and
+/// `surface_lift_fraction` of its extent along the surface, plus the
+/// penetration at its typical force.
+pub fn tolerance(band: f64, penetration: f64, extent: f64, noise_along: f64, s: &AnalysisSettings) -> f64 {
+    (s.surface_band_factor * band)
+        .max(s.surface_band_noise_sigmas * noise_along)
+        .max(s.surface_lift_fraction * extent)
+        .max(1e-9)
+        + penetration
+}
+
+impl SurfaceFit {
+    /// The height above [`level`](Self::level) that still touches the
+    /// surface ([`tolerance`]), m; `noise_along` the position noise along
+    /// the normal.
+    pub fn tolerance(&self, noise_along: f64, s: &AnalysisSettings) -> f64 {
+        tolerance(self.band, self.penetration, self.extent, noise_along, s)
+    }
 }
 
 /// The height at zero force of `(F_n, h)` pairs, by least squares of
