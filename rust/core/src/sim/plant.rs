@@ -7,9 +7,11 @@
 //! `h = dt / link_substeps`; in each, the contact force is evaluated at the
 //! current tip and applied there, and every flexible joint's motor runs
 //! `motor_substeps` implicit substeps against the linearly extrapolated link,
-//! handing the link its mean joint torque. Our part allocates nothing per
-//! step; rapier's pipeline step makes about 20 small allocations (measured
-//! by `tests/sim_step_allocations.rs`).
+//! handing the link its mean joint torque. A step allocates nothing, rapier
+//! included, once the links step through rapier's multibody-only step (all
+//! but the first step after a reset, unless a rigid joint has dry friction;
+//! `tests/sim_step_allocations.rs`); rapier's pipeline step makes about 20
+//! small allocations.
 
 use super::config::PlantConfig;
 use super::contact::{ContactForce, ContactState};
@@ -215,6 +217,16 @@ impl Plant {
         self.t += self.config.dt;
         self.read();
         Ok(())
+    }
+
+    /// Steps the links through rapier's whole pipeline (`PhysicsWorld::step`)
+    /// on every step when `always`; by default (`false`) they step through
+    /// rapier's multibody-only step wherever it applies, which gives the same
+    /// results bit for bit at a fraction of the cost
+    /// (`tests/sim_multibody_step_matches_pipeline.rs`). For that test and for
+    /// checking a rapier upgrade.
+    pub fn set_pipeline_step(&mut self, always: bool) {
+        self.rapier.set_pipeline_step(always);
     }
 
     /// The latest readings.

@@ -12,6 +12,17 @@
 //! step; each angular DoF starts with a joint damping of 0.1, zeroed here;
 //! the revolute angle lives in `coords()[3]` (the free angular DoF, x of the
 //! joint frame) and `apply_displacements` *adds* to the coordinates.
+//!
+//! Stepping: the arm's multibody is alone in its island (no collider, no
+//! impulse joint), so whenever its joints carry no constraint of their own
+//! (no rigid joint with dry friction: `Multibody::has_internal_constraints`)
+//! a step is `Multibody::step_isolated` — rapier's multibody functions in
+//! the order its solver calls them, without the pipeline's bookkeeping;
+//! bit-identical to `PhysicsWorld::step` (`vendor/README.md`,
+//! `tests/sim_multibody_step_matches_pipeline.rs`). The first step after
+//! construction or [`RapierArm::set_state`] still goes through the pipeline:
+//! only it computes the links' mass properties from
+//! `additional_mass_properties` and processes rapier's user changes.
 
 use super::conv::{mat_to_rapier, pose_to_rapier, vec_from_rapier, vec_to_rapier};
 use crate::error::{CoreError, Result};
@@ -38,6 +49,11 @@ pub(crate) struct RapierArm {
     axes: [Vector3<f64>; MAX_JOINTS],
     /// Generalised-coordinate index of each joint in the multibody.
     dof: [usize; MAX_JOINTS],
+    /// The next step must run rapier's whole pipeline (after construction
+    /// and `set_state`).
+    pipeline_pending: bool,
+    /// Every step runs rapier's whole pipeline ([`RapierArm::set_pipeline_step`]).
+    pipeline_always: bool,
 }
 
 fn internal(reason: &str) -> CoreError {
@@ -118,7 +134,15 @@ impl RapierArm {
             joints,
             axes,
             dof,
+            pipeline_pending: true,
+            pipeline_always: false,
         })
+    }
+
+    /// Steps every step through rapier's whole pipeline when `always`, else
+    /// through the multibody-only step wherever it applies (the default).
+    pub(crate) fn set_pipeline_step(&mut self, always: bool) {
+        self.pipeline_always = always;
     }
 
     /// Sets per-DoF armature (added joint inertia, kg·m²), viscous damping
@@ -151,6 +175,7 @@ impl RapierArm {
             mb.forward_kinematics(&world.bodies, false);
             mb.update_rigid_bodies(&mut world.bodies, true);
         }
+        self.pipeline_pending = true;
     }
 
     /// Joint angles, rad.
@@ -213,7 +238,23 @@ impl RapierArm {
         if let Some(rb) = bodies.get_mut(self.bodies[self.n - 1]) {
             rb.add_force_at_point(vec_to_rapier(f_tip), vec_to_rapier(tip), false);
         }
-        self.world.step();
+        self.advance();
+    }
+
+    /// One rapier step of the loads just applied: the multibody-only step
+    /// where it applies (module docs), else the whole pipeline.
+    fn advance(&mut self) {
+        let world = &mut self.world;
+        if !(self.pipeline_pending || self.pipeline_always) {
+            if let Some((mb, _)) = world.multibody_joints.get_mut(self.joints[self.n - 1]) {
+                if !mb.has_internal_constraints() {
+                    mb.step_isolated(&mut world.bodies, world.gravity, &world.integration_parameters);
+                    return;
+                }
+            }
+        }
+        world.step();
+        self.pipeline_pending = false;
     }
 
     /// The world pose of link `i`'s body origin (for checks against the model).
