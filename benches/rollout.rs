@@ -3,7 +3,10 @@
 //! default table (2e4 N/m) with flexible joints (the default motors) and with
 //! rigid joints, at 1 ms per tick. Real-time factor = ticks/s ÷ 1000.
 //! One iteration = reset + 1000 ticks of `rollout::run` (approach, touch,
-//! press: the arm starts 1 mm above the table).
+//! press: the arm starts 1 mm above the table). The `_pipeline` variants step
+//! the links through rapier's whole pipeline every tick
+//! (`Plant::set_pipeline_step(true)`: bit-identical results), for the
+//! multibody-only step's gain in the same run.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Vector3;
@@ -26,15 +29,18 @@ fn bench_rollout(c: &mut Criterion) {
         .expect("valid gains");
     let mut g = c.benchmark_group("rollout");
     g.throughput(Throughput::Elements(TICKS as u64));
-    for (name, motor) in [
-        ("planar2_press_flexible", MotorParams::default()),
-        ("planar2_press_rigid", MotorParams::ideal()),
+    for (name, motor, pipeline) in [
+        ("planar2_press_flexible", MotorParams::default(), false),
+        ("planar2_press_rigid", MotorParams::ideal(), false),
+        ("planar2_press_flexible_pipeline", MotorParams::default(), true),
+        ("planar2_press_rigid_pipeline", MotorParams::ideal(), true),
     ] {
         let config = PlantConfig {
             motors: vec![motor; 2],
             ..PlantConfig::new(2)
         };
         let mut plant = Plant::new(arm.clone(), config).expect("valid plant");
+        plant.set_pipeline_step(pipeline);
         let safety = Safety::try_new(SafetyLimits::unlimited(), 2).expect("valid limits");
         let impedance = CartesianImpedance::new(arm.clone(), gains);
         let mut ctrl = ArmController::try_new(impedance, TorqueFeedback::off(2), safety).expect("2 joints");

@@ -21,6 +21,11 @@ presses 10 N into it for N ticks of 1 ms.
   each at the default 4 rapier solver substeps and at 3 (``solver_substeps``:
   ~17 % cheaper, planar2 still within the issue's accuracy bounds).
 
+- segreplay: ``segreplay.simulate_demonstration`` (the default ``"wipe"``,
+  seed 0: the arm guided by the simulated person, 9.2 s at 1 kHz, and the
+  recording it leaves), called from Python as a user would; its real-time
+  factor against MuJoCo's.
+
 Prints steps/s (best CPU time of R runs), the ratio segreplay/MuJoCo and
 × real time.
 """
@@ -36,6 +41,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
 
+import segreplay as sr
 from compare import cpu_name  # benches/compare.py, beside this script
 from segreplay import sim
 
@@ -162,6 +168,15 @@ def main() -> None:
             f"{label:<52} {rate:>10.0f} steps/s  {rate / 1e3:>6.0f}x real time"
             f"  ratio to MuJoCo {rate / mj_rate:.2f}  (final normal force {f_n:.2f} N)"
         )
+    demo = sr.simulate_demonstration("wipe", seed=0)
+    seconds = demo.t.size / demo.truth["rate"]
+    t_demo = best_time(lambda: sr.simulate_demonstration("wipe", seed=0), repeats)
+    factor, mj_factor = seconds / t_demo, mj_rate / 1e3  # MuJoCo steps 1 ms
+    label = f"segreplay simulate_demonstration('wipe'), {seconds:.1f} s"
+    print(
+        f"{label:<52} {demo.t.size / t_demo:>10.0f} steps/s  {factor:>6.0f}x real time"
+        f"  ratio to MuJoCo's real-time factor {factor / mj_factor:.2f}"
+    )
 
 
 if __name__ == "__main__":
