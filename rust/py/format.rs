@@ -5,8 +5,9 @@
 //! check a file themselves. The JSON Schemas come from the same definitions.
 
 use pyo3::prelude::*;
-use segreplay::format::to_text;
+use segreplay::format::{schema_of, to_text};
 use segreplay::program::{format as program_format, Source, TaskProgram};
+use segreplay::segmentation::AnalysisSettings;
 use segreplay::sim::{environment_format, Environment};
 
 use crate::conv::IntoPyResult;
@@ -75,6 +76,12 @@ fn environment_schema() -> String {
     to_text(&environment_format::schema())
 }
 
+/// The JSON Schema (draft 2020-12) of the analysis settings (`--config`), as JSON text.
+#[pyfunction]
+fn settings_schema() -> String {
+    to_text(&schema_of::<AnalysisSettings>())
+}
+
 /// Registers the format classes and functions.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyProgram>()?;
@@ -82,5 +89,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PROGRAM_FORMAT", program_format::FORMAT)?;
     m.add("PROGRAM_VERSION", program_format::VERSION)?;
     m.add_function(wrap_pyfunction!(program_schema, m)?)?;
-    m.add_function(wrap_pyfunction!(environment_schema, m)?)
+    m.add_function(wrap_pyfunction!(environment_schema, m)?)?;
+    m.add_function(wrap_pyfunction!(settings_schema, m)?)
 }

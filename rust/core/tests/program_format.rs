@@ -75,6 +75,8 @@ fn round_trips_exactly() {
                 "stiffness_estimate",
                 "direction_stiffness",
                 "identified",
+                "normal_std_err_deg",
+                "stiffness_interval",
                 "force_profile",
                 "tangential_path"
             ]

@@ -186,7 +186,10 @@ fn contact(field: &str, c: &ContactData, seg: &Segment) -> Result<()> {
     if let Some(se) = c.normal_std_err_deg {
         nonneg(&format!("{field}.normal_std_err_deg"), se)?;
         if se > 90.0 {
-            return Err(bad(&format!("{field}.normal_std_err_deg"), format!("must be <= 90, got {se}")));
+            return Err(bad(
+                &format!("{field}.normal_std_err_deg"),
+                format!("must be <= 90, got {se}"),
+            ));
         }
     }
     if let Some([lo, hi]) = c.stiffness_interval {

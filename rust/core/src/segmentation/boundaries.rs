@@ -5,9 +5,10 @@
 //! A local change-point test: each boundary is walked outward from the
 //! hysteresis crossing while the force along the contact's mean push stays
 //! above the free-space force *just outside the contact* — the median of a
-//! short reference stretch there — by more than that stretch's own noise
+//! short reference stretch there, the nearest one that is free by the
+//! hysteresis's own `f_off` (nine tenths of it below) — by more than that stretch's own noise
 //! (`onset_sigmas` σ of its sample-to-sample noise) and slow wander
-//! (`onset_wander_factor` × its MAD). The free-space force near a surface
+//! (`onset_wander_factor` × its spread beyond that noise). The free-space force near a surface
 //! is not the force at rest (a pen's weight and its cable in another pose, a
 //! drift), so the reference is local, not the recording's bias. The walk
 //! never crosses a neighbouring contact, goes on through dips shorter than
@@ -93,8 +94,8 @@ pub fn refine(rec: &Recording, r: &[[f64; 3]], det: &Detection, s: &AnalysisSett
         }
         // The surface of the contact's firmly pressed samples: the walk stops off it.
         let mut mags: Vec<f64> = (a..=b).map(|i| norm(&r[i])).collect();
-        let med = quantile(&mut mags, 0.5);
-        let pressed: Vec<usize> = (a..=b).filter(|&i| norm(&r[i]) >= med).collect();
+        let firm = quantile(&mut mags, s.pressed_quantile);
+        let pressed: Vec<usize> = (a..=b).filter(|&i| norm(&r[i]) >= firm).collect();
         let fit = fit_surface(rec, r, &pressed, s);
         let on_surface = |i: usize| {
             fit.as_ref().is_none_or(|f| {
@@ -109,7 +110,9 @@ pub fn refine(rec: &Recording, r: &[[f64; 3]], det: &Detection, s: &AnalysisSett
             let mut refv: Vec<f64> = along[x0 - lo..x1 - lo].to_vec();
             let mut diffs: Vec<f64> = refv.windows(2).map(|w| w[1] - w[0]).collect();
             let white = (mad(&mut diffs) / 2f64.sqrt()).max(det.noise);
-            let wander = mad(&mut refv.clone());
+            // The slow wander: the spread beyond the white noise.
+            let spread = mad(&mut refv.clone());
+            let wander = (spread * spread - white * white).max(0.0).sqrt();
             (quantile(&mut refv, 0.5), white, wander)
         };
         let level = |white: f64, wander: f64, smooth: usize| {
@@ -126,8 +129,42 @@ pub fn refine(rec: &Recording, r: &[[f64; 3]], det: &Detection, s: &AnalysisSett
                 1
             }
         };
-        let (b0, w0, v0) = level_of(a.saturating_sub(gap + reference).max(lo), a.saturating_sub(gap).max(lo));
-        let (b1, w1, v1) = level_of((b + 1 + gap).min(hi + 1), (b + 1 + gap + reference).min(hi + 1));
+        // The reference is the nearest stretch outside that is free by the
+        // hysteresis's own standard (nine tenths of it below `f_off`): a
+        // plateau of light contact under `f_on` belongs to the contact, not
+        // to its reference, nor does a stretch that still holds part of it.
+        let step = (reference / 4).max(1);
+        let pressed_median = |x0: usize, x1: usize| {
+            let mut v: Vec<f64> = along[x0 - lo..x1 - lo].to_vec();
+            x1 > x0 && quantile(&mut v, 0.9) >= det.f_off
+        };
+        let mut x1 = a.saturating_sub(gap).max(lo);
+        while x1 >= lo + reference + step && pressed_median(x1 - reference, x1) {
+            x1 -= step;
+        }
+        // Of that stretch and the next few farther out (up to one more
+        // reference length), the one that wanders least: a gradual release's
+        // tail is a ramp, not free space's wander.
+        let quietest = |windows: &mut dyn Iterator<Item = (usize, usize)>| {
+            windows
+                .filter(|&(x, y)| y > x + 2 && !pressed_median(x, y))
+                .map(|(x, y)| level_of(x, y))
+                .reduce(|best, c| if c.2 < best.2 { c } else { best })
+        };
+        let (b0, w0, v0) = quietest(&mut (0..=4).map_while(|k| {
+            let end = x1.checked_sub(k * step).filter(|&e| k == 0 || e >= lo + reference)?;
+            Some((end.saturating_sub(reference).max(lo), end))
+        }))
+        .unwrap_or_else(|| level_of(x1.saturating_sub(reference).max(lo), x1));
+        let mut x0 = (b + 1 + gap).min(hi + 1);
+        while x0 + reference + step <= hi + 1 && pressed_median(x0, x0 + reference) {
+            x0 += step;
+        }
+        let (b1, w1, v1) = quietest(&mut (0..=4).map_while(|k| {
+            let start = x0 + k * step;
+            (k == 0 || start + reference <= hi + 1).then(|| (start.min(hi + 1), (start + reference).min(hi + 1)))
+        }))
+        .unwrap_or_else(|| level_of(x0, (x0 + reference).min(hi + 1)));
         let (sm0, sm1) = (smooth_for(w0), smooth_for(w1));
         let walk = |smooth: usize| Walk {
             cum: &cum,

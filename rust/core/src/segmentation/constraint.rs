@@ -9,7 +9,7 @@
 //! push) gives a single surface's normal on real recordings, where the
 //! stiffness of a compliant tool with stroke-reversing friction does not.
 //! The kinematics bound the count: a path that spans a plane leaves room
-//! for one constrained direction only.
+//! for one constrained direction only, a sliding one for two at most.
 //!
 //! A normal is *identified* when the data pin it within
 //! `normal_tolerance_deg` at `significance_sigmas` standard errors:
@@ -85,15 +85,23 @@ pub fn decide(
     let sig = s.significance_sigmas;
     let count = pooled.map_or(1, |p| p.constraint.directions.len());
     let plane = surface.is_some_and(|f| f.sliding && f.pinned);
+    // A part that slides has a free direction: three constrained ones (a
+    // corner, whose span has no tilt to test) are a fit of held samples.
+    let corner_ruled_out = count >= 3 && surface.is_some_and(|f| f.sliding);
     // An edge or a corner: the stiffness fit's directions, when they are
     // identified and pinned (a plane of sliding leaves room for one
     // constrained direction only; an unpinned second direction is friction
     // or a compliant tool's cross-coupling, not a second surface).
     let edge_se = |p: &Pooled| {
-        let e = &p.errors;
-        p.constraint.directions.iter().map(|d| e.tilt_se(d)).fold(0.0, f64::max).to_degrees()
+        let (e, dirs) = (&p.errors, &p.constraint.directions);
+        dirs.iter()
+            .map(|d| e.span_tilt_se(d, dirs))
+            .fold(0.0, f64::max)
+            .to_degrees()
     };
-    if let Some(p) = pooled.filter(|p| count >= 2 && !plane && p.identified && sig * edge_se(p) <= tol) {
+    if let Some(p) =
+        pooled.filter(|p| count >= 2 && !plane && !corner_ruled_out && p.identified && sig * edge_se(p) <= tol)
+    {
         let e = &p.errors;
         let se = edge_se(p);
         let n = p.constraint.directions[0];

@@ -38,9 +38,6 @@ fn fit_group(rec: &Recording, r: &[[f64; 3]], fits: &[&SurfaceFit], s: &Analysis
 fn fits_plane(rec: &Recording, g: &SurfaceFit, m: &SurfaceFit, s: &AnalysisSettings) -> bool {
     let noise = rec.position_noise_along(&g.normal);
     let tol = surface_tolerance(if g.band >= m.band { g } else { m }, noise, s);
-    if std::env::var("SEGREPLAY_DEBUG").is_ok() {
-        eprintln!("fits: off {} tol {} pinned {} angle {} se {} {}", median_height(rec, &m.samples, &g.normal) - g.level, tol, m.pinned, angle_deg(&m.normal, &g.normal), m.normal_se_deg, g.normal_se_deg);
-    }
     if (median_height(rec, &m.samples, &g.normal) - g.level).abs() > tol {
         return false;
     }
@@ -100,12 +97,11 @@ pub fn pool_coplanar(rec: &Recording, r: &[[f64; 3]], parts: &mut [PartConstrain
                 group = g;
             }
         }
-        if std::env::var("SEGREPLAY_DEBUG").is_ok() {
-            eprintln!("group {:?} pinned {} se {} n {:?}", members, group.pinned, group.normal_se_deg, group.normal);
-        }
         // The group pins its plane when a member's own path does (the fit of
         // several contacts only sharpens it).
-        let pinned = members.iter().any(|&m| parts[m].surface.as_ref().is_some_and(|f| f.pinned));
+        let pinned = members
+            .iter()
+            .any(|&m| parts[m].surface.as_ref().is_some_and(|f| f.pinned));
         if members.len() < 2 || !pinned || s.significance_sigmas * group.normal_se_deg > s.normal_tolerance_deg {
             continue;
         }

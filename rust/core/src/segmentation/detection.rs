@@ -3,7 +3,9 @@
 //! force* ([`FreeSpaceForce`]), and the physical test that the tool is on a
 //! surface at all: a push while the tool moves far out along the surface's
 //! normal (lifted between two wipes while the hand still presses lightly, a
-//! guided reach) is not contact.
+//! guided reach) is not contact, nor is a force interval whose tool moves
+//! mostly along the force (a hand dragging it: a surface pushes across the
+//! motion it allows).
 //!
 //! The free-space force and the contacts are found together, three times
 //! at most: a first guess of free space (the quietest samples) gives
@@ -146,8 +148,8 @@ fn split_off_surface(
     let mut surfaces = Vec::new();
     for (k, &(a, b)) in contacts.iter().enumerate() {
         let mut mags: Vec<f64> = (a..=b).map(|i| norm(&r[i])).collect();
-        let med = quantile(&mut mags, 0.5);
-        let pressed: Vec<usize> = (a..=b).filter(|&i| norm(&r[i]) >= med).collect();
+        let firm = quantile(&mut mags, s.pressed_quantile);
+        let pressed: Vec<usize> = (a..=b).filter(|&i| norm(&r[i]) >= firm).collect();
         let Some(fit) = fit_surface(rec, r, &pressed, s) else {
             out.push((a, b));
             continue;
@@ -183,6 +185,25 @@ fn split_off_surface(
         off,
         surfaces,
     }
+}
+
+/// A hand dragging the tool, not a contact (`AnalysisSettings::drag_share`):
+/// most of the interval's samples move along its force, one way. (A
+/// compliant tool moves along the force too, as the push rises and falls:
+/// both ways, about as often.)
+fn is_drag(rec: &Recording, r: &[[f64; 3]], (a, b): (usize, usize), s: &AnalysisSettings) -> bool {
+    let net: i64 = (a..=b)
+        .map(|i| {
+            let (sp, fm) = (norm(&rec.v[i]), norm(&r[i]));
+            let c = if sp > s.slide_speed_min && fm > 0.0 {
+                dot(&rec.v[i], &r[i]) / (sp * fm)
+            } else {
+                0.0
+            };
+            i64::from(c > s.slide_across_max) - i64::from(c < -s.slide_across_max)
+        })
+        .sum();
+    net.unsigned_abs() as f64 >= s.drag_share * (b + 1 - a) as f64
 }
 
 /// The first guess of the free-space force: in every block of
@@ -241,6 +262,7 @@ pub fn detect(rec: &Recording, s: &AnalysisSettings) -> Detection {
             off,
             surfaces,
         } = split_off_surface(rec, &r, &raw, dwell, s);
+        let contacts: Vec<(usize, usize)> = contacts.into_iter().filter(|&c| !is_drag(rec, &r, c, s)).collect();
         let det = Detection {
             contacts,
             raw,
@@ -267,6 +289,14 @@ pub fn detect(rec: &Recording, s: &AnalysisSettings) -> Detection {
         }
         for (x, &mi) in free.iter_mut().zip(&m) {
             *x &= mi < f_off;
+        }
+        // A free part lasts at least `free_margin`: the noise's dips of a
+        // light contact's plateau under `f_off` are not free space.
+        let shortest = rec.samples(s.free_margin, 2);
+        for (a, b) in runs(&free) {
+            if b + 1 - a < shortest {
+                free[a..=b].iter_mut().for_each(|x| *x = false);
+            }
         }
         let off_surface = det.raw.is_empty() || (0..n).any(|i| free[i] && off[i] == Some(true));
         let window = rec.samples(s.baseline_window, 1);
@@ -297,6 +327,7 @@ pub fn detect(rec: &Recording, s: &AnalysisSettings) -> Detection {
     let f_off = s.f_off.unwrap_or(s.off_fraction * f_on);
     let raw = hysteresis_intervals(&m, f_on, f_off, dwell);
     let SurfaceSplit { contacts, surfaces, .. } = split_off_surface(rec, &r, &raw, dwell, s);
+    let contacts: Vec<(usize, usize)> = contacts.into_iter().filter(|&c| !is_drag(rec, &r, c, s)).collect();
     Detection {
         contacts,
         raw,

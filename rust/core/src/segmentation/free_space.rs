@@ -5,7 +5,9 @@
 //! not from zero.
 //!
 //! The model is measured, never assumed: inside every free part the force
-//! is followed by a running median (slower changes are free space), across a
+//! is followed by a running local line (slower changes are free space; a
+//! line, not a median, so that a ramp — the tool lifting away with a
+//! pose-dependent force on it — is followed to the contact's edge), across a
 //! contact it is interpolated linearly between the free parts on either
 //! side, and before the first or after the last free part it is held. A
 //! recording with no free part (one cut to the contact) gets no model at
@@ -35,6 +37,23 @@ fn median3(f: &[[f64; 3]]) -> [f64; 3] {
     })
 }
 
+/// The least-squares line through `f[x0..=x1]` (against the index),
+/// evaluated at `at`: a level that follows a ramp (the tool lifting away
+/// with a pose-dependent force on it) without the lag of a median.
+fn line_at(f: &[[f64; 3]], x0: usize, x1: usize, at: usize) -> [f64; 3] {
+    let n = (x1 + 1 - x0) as f64;
+    let tm = (x0 + x1) as f64 / 2.0;
+    let stt: f64 = (x0..=x1).map(|i| (i as f64 - tm).powi(2)).sum();
+    std::array::from_fn(|d| {
+        let mean = f[x0..=x1].iter().map(|x| x[d]).sum::<f64>() / n;
+        if stt <= 0.0 {
+            return mean;
+        }
+        let slope = (x0..=x1).map(|i| (i as f64 - tm) * (f[i][d] - mean)).sum::<f64>() / stt;
+        mean + slope * (at as f64 - tm)
+    })
+}
+
 impl FreeSpaceForce {
     /// No free-space force (zero everywhere).
     pub fn none(n: usize) -> Self {
@@ -57,8 +76,8 @@ impl FreeSpaceForce {
     }
 
     /// The model measured on the samples marked `free` (module docs):
-    /// `window` samples of running median inside a free part, the level next
-    /// to a contact the median of `edge` samples. `None` without free samples.
+    /// `window` samples of running local line inside a free part, the level
+    /// next to a contact the line of `edge` samples at that edge. `None` without free samples.
     pub fn measure(f: &[[f64; 3]], free: &[bool], model: FreeSpaceModel, window: usize, edge: usize) -> Option<Self> {
         let n = f.len();
         let parts = runs(free);
@@ -88,7 +107,7 @@ impl FreeSpaceForce {
             let centres: Vec<usize> = (a..=e).step_by(step).chain(std::iter::once(e)).collect();
             let levels: Vec<[f64; 3]> = centres
                 .iter()
-                .map(|&c| median3(&f[c.saturating_sub(window / 2).max(a)..=(c + window / 2).min(e)]))
+                .map(|&c| line_at(f, c.saturating_sub(window / 2).max(a), (c + window / 2).min(e), c))
                 .collect();
             for k in 0..centres.len() - 1 {
                 let (c0, c1) = (centres[k], centres[k + 1]);
@@ -103,8 +122,8 @@ impl FreeSpaceForce {
             }
         }
         let edge = edge.max(1);
-        let end_level = |(a, e): (usize, usize)| median3(&f[(e + 1).saturating_sub(edge).max(a)..=e]);
-        let start_level = |(a, e): (usize, usize)| median3(&f[a..=(a + edge - 1).min(e)]);
+        let end_level = |(a, e): (usize, usize)| line_at(f, (e + 1).saturating_sub(edge).max(a), e, e);
+        let start_level = |(a, e): (usize, usize)| line_at(f, a, (a + edge - 1).min(e), a);
         for w in parts.windows(2) {
             let (l0, l1) = (end_level(w[0]), start_level(w[1]));
             let (e0, a1) = (w[0].1, w[1].0);

@@ -167,6 +167,21 @@ impl PartCtx<'_> {
         if parts.len() > 1 {
             self.refine_cuts(&mut parts, svds, identified);
         }
+        // A cut moved next to the contact's end leaves a sliver shorter than
+        // `min_segment`: it joins its longer neighbour.
+        let len = |p: &Part| p.end + 1 - p.start;
+        while let Some(j) = (0..parts.len()).find(|&j| parts.len() > 1 && len(&parts[j]) < min_run) {
+            let k = if j == 0 {
+                1
+            } else if j + 1 == parts.len() || len(&parts[j - 1]) >= len(&parts[j + 1]) {
+                j - 1
+            } else {
+                j + 1
+            };
+            let (x, y) = (parts[j.min(k)].start, parts[j.max(k)].end);
+            parts[j.min(k)] = self.part(x, y, svds, identified);
+            parts.remove(j.max(k));
+        }
         parts
     }
 

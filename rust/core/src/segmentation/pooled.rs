@@ -121,7 +121,15 @@ impl FitErrors {
     /// Standard error of the tilt of the normal `d` from the stiffness
     /// (`|dᵀ K t| / dᵀ K d` across it), rad.
     pub fn tilt_se(&self, d: &[f64; 3]) -> f64 {
-        let across: M3 = std::array::from_fn(|a| std::array::from_fn(|b| f64::from(a == b) - d[a] * d[b]));
+        self.span_tilt_se(d, &[*d])
+    }
+
+    /// Standard error of the tilt of `d`, one of the orthonormal `span`,
+    /// out of that span (toward the free directions), rad: what an edge's
+    /// pair pins (inside the span an isotropic edge leaves them free).
+    pub fn span_tilt_se(&self, d: &[f64; 3], span: &[[f64; 3]]) -> f64 {
+        let pr = projector(span);
+        let across: M3 = std::array::from_fn(|a| std::array::from_fn(|b| f64::from(a == b) - pr[a][b]));
         let widest = svd3(&mat_mul(&mat_mul(&across, &self.pinv), &across)).s[0].max(0.0);
         let kd = quad(&self.k, d);
         if kd <= 0.0 {

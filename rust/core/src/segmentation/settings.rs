@@ -92,6 +92,15 @@ pub struct AnalysisSettings {
     /// touch, a curved part under a flat fit) is a touch that varied, not a
     /// departure. Default 0.2.
     pub surface_lift_fraction: f64,
+    /// Whether the tool left a contact's surface is judged against the
+    /// surface of its firmly pressed samples: those whose force is at least
+    /// this quantile of the contact's (a stretch of free space merged into
+    /// it by a slowly erring force stays out of the fit); the boundary walk
+    /// stops off the same surface. Default 0.5 (the pressed half: a higher
+    /// quantile keeps a slowly erring model-based estimate's free stretches
+    /// out, but a straight stroke's or a curved part's top quarter pins its
+    /// plane less well).
+    pub pressed_quantile: f64,
 
     // ---- boundaries
     /// Boundaries go to where the force along the contact's push leaves the
@@ -99,7 +108,7 @@ pub struct AnalysisSettings {
     /// Default 4.
     pub onset_sigmas: f64,
     /// … and by this many times that free-space force's own slow wander
-    /// (its MAD over `onset_reference`). Default 3.
+    /// (its MAD over `onset_reference` beyond the white noise). Default 3.
     pub onset_wander_factor: f64,
     /// Length of the free-space reference just outside each boundary, s.
     /// Default 0.3 s.
@@ -139,6 +148,13 @@ pub struct AnalysisSettings {
     /// … and moving across the force: `|v̂·ĝ| ≤` this (friction alone tilts
     /// the force by at most `atan μ` from the normal). Default 0.5.
     pub slide_across_max: f64,
+    /// A force interval is a hand dragging the tool through free space, not
+    /// a contact, when at least this share of its samples (net of those
+    /// moving the other way) move faster than `slide_speed_min` along the
+    /// force, one way (`v̂·f̂` beyond `±slide_across_max`): a surface pushes
+    /// across the motion it allows, friction alone is bounded by `μ F_n`,
+    /// and a compliant tool's deflection goes both ways. Default 0.5.
+    pub drag_share: f64,
     /// The sliding path pins the normal when its second principal
     /// excursion across the normal is at least this many times the excursion
     /// along the push (which a compliant tool's deflection and the
@@ -157,8 +173,6 @@ pub struct AnalysisSettings {
     pub new_surface_deg: f64,
     /// Rate of the stored paths and force profiles, Hz. Default 100.
     pub path_rate: f64,
-    /// Largest force/pose stream delay searched for, s. Default 0.05 s.
-    pub max_delay: f64,
 }
 
 impl Default for AnalysisSettings {
@@ -182,6 +196,7 @@ impl Default for AnalysisSettings {
             surface_band_factor: 3.0,
             surface_band_noise_sigmas: 6.0,
             surface_lift_fraction: 0.2,
+            pressed_quantile: 0.5,
             onset_sigmas: 4.0,
             onset_wander_factor: 3.0,
             onset_reference: 0.3,
@@ -192,6 +207,7 @@ impl Default for AnalysisSettings {
             constrained_ratio: 0.2,
             push_share: 0.4,
             min_segment: 0.3,
+            drag_share: 0.5,
             slide_speed_min: 0.01,
             slide_speed_fraction: 0.3,
             slide_across_max: 0.5,
@@ -200,7 +216,6 @@ impl Default for AnalysisSettings {
             normal_tolerance_deg: 5.0,
             new_surface_deg: 15.0,
             path_rate: 100.0,
-            max_delay: 0.05,
         }
     }
 }
@@ -229,7 +244,6 @@ impl AnalysisSettings {
             ("onset_sustain", s.onset_sustain),
             ("max_smoothing", s.max_smoothing),
             ("slide_speed_min", s.slide_speed_min),
-            ("max_delay", s.max_delay),
             ("on_noise_sigmas", s.on_noise_sigmas),
         ] {
             check(name, v, v >= 0.0, "finite and >= 0")?;
@@ -259,6 +273,8 @@ impl AnalysisSettings {
             ("slide_speed_fraction", s.slide_speed_fraction),
             ("slide_across_max", s.slide_across_max),
             ("surface_lift_fraction", s.surface_lift_fraction),
+            ("drag_share", s.drag_share),
+            ("pressed_quantile", s.pressed_quantile),
         ] {
             check(name, v, v > 0.0 && v < 1.0, "in (0, 1)")?;
         }

@@ -173,33 +173,32 @@ pub fn fit_surface_with(
     } else {
         f64::NAN
     };
-    let pm = mean_rows(idx.iter().map(|&i| rec.ps[i]));
-    let (cpp, np) = second_moment(idx.iter().map(|&i| rec.ps[i]), &pm);
-    let (cgg, _) = second_moment(g.iter().copied(), &[0.0; 3]);
-    let (lp, ep) = sym_eigen(&cpp);
-    let snr = s.impedance.excitation_snr;
-    let sd2 = (0..3)
-        .filter(|&j| lp[j].max(0.0).sqrt() > snr * rec.position_noise_along(&ep[j]))
-        .map(|j| lp[j])
-        .fold(f64::INFINITY, f64::min);
-    let noise2 = rec.position_noise.iter().map(|x| x * x).sum::<f64>().max(1e-24);
-    let sd2 = if sd2.is_finite() { sd2.max(noise2) } else { noise2 };
-    let (lg, _) = sym_eigen(&cgg);
-    let st2 = (0.5 * (lg[0] + lg[1])).max(1e-12 * lg[2]).max(f64::MIN_POSITIVE);
-    let amat: M3 = std::array::from_fn(|i| std::array::from_fn(|j| cpp[i][j] / sd2 - cgg[i][j] / st2));
-    let (la, ea) = sym_eigen(&amat);
-    let mut n = ea[0];
-    if dot(&n, &push_free) < 0.0 {
-        n = scale(&n, -1.0);
+    let points: Vec<[f64; 3]> = idx.iter().map(|&i| rec.ps[i]).collect();
+    let mut fit = fused_normal(rec, &points, &g, &push_free, s);
+    // A compliant tool (or surface) moves the recorded pose along the normal
+    // with the force: take that out (the compliance of the first pass's
+    // heights against the normal force) and fit again.
+    let (_, _, c) = zero_force_level(
+        &idx.iter()
+            .map(|&i| (-dot(&r[i], &fit.normal), dot(&rec.ps[i], &fit.normal)))
+            .collect::<Vec<_>>(),
+    );
+    if c > 0.0 {
+        let n0 = fit.normal;
+        let corrected: Vec<[f64; 3]> = idx
+            .iter()
+            .map(|&i| {
+                let lift = -c * dot(&r[i], &n0);
+                std::array::from_fn(|a| rec.ps[i][a] + lift * n0[a])
+            })
+            .collect();
+        fit = fused_normal(rec, &corrected, &g, &push_free, s);
     }
-    // Heights along n and their correlation length (for the standard error).
-    let h: Vec<f64> = idx.iter().map(|&i| dot(&rec.ps[i], &n)).collect();
-    let corr = correlation_length(&h, rec.smoothing);
-    let n_eff = (np as f64 / corr as f64).max(1.0);
-    // Curvature of J across n: the Hessian in the plane of ea[1], ea[2].
-    let (h1, h2) = ((la[1] - la[0]).max(0.0), (la[2] - la[0]).max(0.0));
-    let var_tilt = 1.0 / (n_eff * h1.min(h2)).max(f64::MIN_POSITIVE);
-    let normal_se_deg = var_tilt.sqrt().min(std::f64::consts::FRAC_PI_2).to_degrees();
+    let Fused {
+        normal: n,
+        se_deg: normal_se_deg,
+        cpp,
+    } = fit;
     // The surface's height: where the pressed samples' height extrapolates
     // to zero normal force (`h = level − F_n / k`, the penetration of a
     // compliant contact or tool removed), and the band of their residuals.
@@ -241,6 +240,7 @@ pub fn fit_surface_with(
         sym_eigen(&c).0[1].max(0.0).sqrt()
     };
     let along_push = quad(&cpp, &push).max(0.0).sqrt();
+    let snr = s.impedance.excitation_snr;
     let pinned = across >= s.plane_ratio * along_push.max(snr * rec.position_noise_along(&push));
     Some(SurfaceFit {
         normal: n,
@@ -257,6 +257,53 @@ pub fn fit_surface_with(
         samples: idx.to_vec(),
         slide: slide.to_vec(),
     })
+}
+
+/// The fused normal of `points` and friction-free forces `g` (module docs).
+struct Fused {
+    normal: [f64; 3],
+    se_deg: f64,
+    cpp: M3,
+}
+
+fn fused_normal(
+    rec: &Recording,
+    points: &[[f64; 3]],
+    g: &[[f64; 3]],
+    push_free: &[f64; 3],
+    s: &AnalysisSettings,
+) -> Fused {
+    let pm = mean_rows(points.iter().copied());
+    let (cpp, np) = second_moment(points.iter().copied(), &pm);
+    let (cgg, _) = second_moment(g.iter().copied(), &[0.0; 3]);
+    let (lp, ep) = sym_eigen(&cpp);
+    let snr = s.impedance.excitation_snr;
+    let sd2 = (0..3)
+        .filter(|&j| lp[j].max(0.0).sqrt() > snr * rec.position_noise_along(&ep[j]))
+        .map(|j| lp[j])
+        .fold(f64::INFINITY, f64::min);
+    let noise2 = rec.position_noise.iter().map(|x| x * x).sum::<f64>().max(1e-24);
+    let sd2 = if sd2.is_finite() { sd2.max(noise2) } else { noise2 };
+    let (lg, _) = sym_eigen(&cgg);
+    let st2 = (0.5 * (lg[0] + lg[1])).max(1e-12 * lg[2]).max(f64::MIN_POSITIVE);
+    let amat: M3 = std::array::from_fn(|i| std::array::from_fn(|j| cpp[i][j] / sd2 - cgg[i][j] / st2));
+    let (la, ea) = sym_eigen(&amat);
+    let mut n = ea[0];
+    if dot(&n, push_free) < 0.0 {
+        n = scale(&n, -1.0);
+    }
+    // Heights along n and their correlation length (for the standard error).
+    let h: Vec<f64> = points.iter().map(|x| dot(x, &n)).collect();
+    let corr = correlation_length(&h, rec.smoothing);
+    let n_eff = (np as f64 / corr as f64).max(1.0);
+    // Curvature of J across n: the Hessian in the plane of ea[1], ea[2].
+    let (h1, h2) = ((la[1] - la[0]).max(0.0), (la[2] - la[0]).max(0.0));
+    let var_tilt = 1.0 / (n_eff * h1.min(h2)).max(f64::MIN_POSITIVE);
+    Fused {
+        normal: n,
+        se_deg: var_tilt.sqrt().min(std::f64::consts::FRAC_PI_2).to_degrees(),
+        cpp,
+    }
 }
 
 /// How far above a surface's level the tool may be and still touch it, m:
