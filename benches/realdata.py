@@ -91,8 +91,11 @@ def score(program: dict[str, Any], truth: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def analyze(demo: Path, out: Path, truth_free: bool) -> tuple[dict[str, Any], float]:
-    """``segreplay analyze DEMO -o OUT`` (on a copy without the truth file when ``truth_free``)."""
+def analyze(
+    demo: Path, out: Path, truth_free: bool, config: Path | None = None
+) -> tuple[dict[str, Any], float]:
+    """``segreplay analyze DEMO -o OUT [--config FILE]`` (on a copy without the truth file when
+    ``truth_free``)."""
     src = demo
     tmp = None
     if truth_free:
@@ -101,7 +104,8 @@ def analyze(demo: Path, out: Path, truth_free: bool) -> tuple[dict[str, Any], fl
         shutil.copy(demo, src)
     t0 = time.perf_counter()
     run = subprocess.run(
-        [sys.executable, "-m", "segreplay", "-q", "analyze", str(src), "-o", str(out)],
+        [sys.executable, "-m", "segreplay", "-q", "analyze", str(src), "-o", str(out)]
+        + ([] if config is None else ["--config", str(config)]),
         capture_output=True,
         text=True,
         check=False,
@@ -144,6 +148,7 @@ def main() -> int:
     ap.add_argument("--before", type=Path, help="scores of an earlier run (JSON) to show beside this one")
     ap.add_argument("--markdown", type=Path, help="write the table(s) here (e.g. benches/ACCURACY.md)")
     ap.add_argument("--check-truth-free", action="store_true", help="also analyse without the truth beside")
+    ap.add_argument("--config", type=Path, help="analysis settings (TOML or JSON) for every recording")
     args = ap.parse_args()
     demos = sorted(p for p in args.dir.iterdir() if p.suffix in (".csv", ".npz"))
     demos = [p for p in demos if p.with_name(p.stem + ".truth.json").exists()]
@@ -154,12 +159,12 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for demo in demos:
             truth = json.loads(demo.with_name(demo.stem + ".truth.json").read_text())
-            program, elapsed = analyze(demo, Path(tmp) / "program.json", truth_free=False)
+            program, elapsed = analyze(demo, Path(tmp) / "program.json", truth_free=False, config=args.config)
             s = score(program, truth)
             duration = program["segments"][-1]["t_end"] - program["segments"][0]["t_start"]
             s["speed"] = duration / elapsed
             if args.check_truth_free:
-                bare, _ = analyze(demo, Path(tmp) / "bare.json", truth_free=True)
+                bare, _ = analyze(demo, Path(tmp) / "bare.json", truth_free=True, config=args.config)
                 for p in (program, bare):
                     p.pop("source", None)
                 s["truth_free_same"] = bare == program

@@ -176,8 +176,14 @@ def test_load_input_applies_preprocessing(tmp_path: Path) -> None:
     cli.add_input_arguments(parser)
     args = parser.parse_args([str(tmp_path / "tool.csv"), "--force-on", "tool"])
     clean, rep = cli.load_input(args)
-    assert rep.force_negated and rep.bias == pytest.approx([-0.5, -0.5, -0.5])
-    np.testing.assert_allclose(clean.f, d.f, atol=1e-12)
+    # The sign is fixed on load; the offset is left for the analysis to measure in free space.
+    assert rep.force_negated and rep.bias is None
+    np.testing.assert_allclose(clean.f, d.f - 0.5, atol=1e-12)
+    from segreplay.cli_options import free_space_setting
+
+    assert free_space_setting(args) == "drift"
+    assert free_space_setting(parser.parse_args(["x.csv", "--no-drift"])) == "constant"
+    assert free_space_setting(parser.parse_args(["x.csv", "--keep-bias"])) == "none"
     assert cli.bag_options(parser.parse_args(["x.mcap", "--wrench-frame", "tool"])) == {
         "wrench_frame": "tool"
     }

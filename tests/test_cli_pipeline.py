@@ -62,7 +62,6 @@ def test_analyze_and_replay_reproduce_the_demo(
             str(demo_dir / "demonstration.csv"),
             "-o",
             str(program),
-            "--keep-bias",
             "--plot",
             str(tmp_path),
         ]

@@ -15,9 +15,12 @@ from typing import Any
 import jsonschema
 import pytest
 
+import segreplay as sr
 from segreplay import _core, sim
 from segreplay.cli import main
+from segreplay.datasets import synthetic_contact_task
 from segreplay.execution import default_environment
+from segreplay.segmentation import default_settings
 from segreplay.teacher import SCENARIOS
 
 
@@ -43,18 +46,32 @@ def _objects(node: Any, at: str = "#") -> list[tuple[str, dict[str, Any]]]:
     return found
 
 
-@pytest.mark.parametrize("which", ["program", "environment"])
+@pytest.mark.parametrize("which", ["program", "environment", "settings"])
 def test_the_schema_is_draft_2020_12_and_closes_every_object(
     capsys: pytest.CaptureFixture[str], which: str
 ) -> None:
     doc = _schema(capsys, which)
     assert doc["$schema"] == "https://json-schema.org/draft/2020-12/schema"
     objects = _objects(doc)
-    assert len(objects) >= (8 if which == "program" else 2)
+    assert len(objects) >= {"program": 8, "environment": 2, "settings": 2}[which]
     for at, obj in objects:
         assert obj.get("additionalProperties") is False, at
         for name, prop in obj["properties"].items():
             assert prop.get("description") or "$ref" in prop or "const" in prop, f"{at}/{name}"
+
+
+def test_the_settings_schema_validates_the_defaults_and_refuses_a_misspelt_setting(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    doc = _schema(capsys, "settings")
+    defaults = default_settings()
+    jsonschema.validate(defaults, doc)
+    assert set(doc["properties"]) == set(defaults)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({"onset_sigma": 4.0}, doc)
+    demo = synthetic_contact_task(0, rate=200.0, strokes=1)
+    with pytest.raises(sr.DataError, match="onset_sigma"):
+        sr.segment(demo, settings={"onset_sigma": 4.0})
 
 
 @pytest.fixture(scope="module")

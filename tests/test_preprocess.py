@@ -235,12 +235,17 @@ def test_a_drifting_bias_is_removed(seed: int, drift: float) -> None:
     s = segmentation_scores(sr.segment(clean), clean.truth)
     assert s["contacts_found"] == s["contacts_true"] == 1, s
     assert s["boundary_error_max_s"] <= 0.020 and s["normal_error_deg"] <= 1.0, s
-    # Without the drift removal, 2 N of drift keeps the contact on: the test can tell (the
-    # smaller drifts stay under f_off once the start's bias is removed).
+    # Without any drift model (preprocess keeps it, the analysis assumes a constant free-space
+    # force), 2 N of drift keeps the contact on: the test can tell (the smaller drifts stay
+    # under f_off once the start's bias is removed).
     kept, rep_kept = sr.preprocess(drifting, drift=False)
     assert rep_kept.bias_drift is None
     if drift >= 2.0:
-        assert segmentation_scores(sr.segment(kept), kept.truth)["boundary_error_max_s"] > 0.1
+        constant = sr.segment(kept, settings={"free_space": "constant"})
+        assert segmentation_scores(constant, kept.truth)["boundary_error_max_s"] > 0.1
+        # The analysis's own free-space model measures the drift on the free parts instead.
+        own = segmentation_scores(sr.segment(kept), kept.truth)
+        assert own["contacts_found"] == 1 and own["boundary_error_max_s"] <= 0.020, own
 
 
 def test_a_recording_that_ends_pressing_has_no_drift(rng: np.random.Generator) -> None:

@@ -83,15 +83,21 @@ def _register_schema(sub: Any) -> None:
         description=(
             "Print the JSON Schema (draft 2020-12) of a file format on stdout, generated from the "
             "format's one definition in the core: 'program' (program.json, as analyze writes and "
-            "replay reads it) or 'environment' (--env). Other tools can validate files with it."
+            "replay reads it), 'environment' (--env) or 'settings' (analyze --config: every analysis "
+            "setting with its unit, meaning and default). Other tools can validate files with it."
         ),
     )
-    p.add_argument("format", choices=("program", "environment"), help="which file format")
+    p.add_argument("format", choices=("program", "environment", "settings"), help="which file format")
     p.set_defaults(handler=_schema)
 
 
 def _schema(args: argparse.Namespace) -> int:
-    text = _core.program_schema() if args.format == "program" else _core.environment_schema()
+    schemas = {
+        "program": _core.program_schema,
+        "environment": _core.environment_schema,
+        "settings": _core.settings_schema,
+    }
+    text = schemas[args.format]()
     sys.stdout.write(text)
     return 0
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -127,6 +128,14 @@ def _analyze(args: argparse.Namespace) -> int:
     done = [f"{report.n_out} samples at {report.rate:.0f} Hz"]
     if report.resampled:
         done.append(f"resampled from {report.rate_in:.0f} Hz")
+    done.append(f"free-space force: {program.analysis.bias_source}")
+    if program.analysis.bias_source == "none" and settings.get("free_space") != "none":
+        # One line on stderr: the analysis found no free space to measure a bias in.
+        print(
+            "warning: no free space to measure the force's bias in (the recording starts in contact "
+            "or never leaves it): none removed",
+            file=sys.stderr,
+        )
     print(f"{args.output}: {len(kinds)} segments ({kinds.count('contact')} contact); " + "; ".join(done))
     if scores is not None:
         print(_table({"segmentation": scores}))

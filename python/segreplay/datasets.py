@@ -18,7 +18,20 @@ from .errors import DataError
 if TYPE_CHECKING:
     from .demonstration import Demonstration
 
-__all__ = ["SyntheticImpedance", "synthetic_contact_task", "synthetic_impedance"]
+__all__ = [
+    "SyntheticImpedance",
+    "add_free_space_force",
+    "compliant_tool",
+    "cut_to_contact",
+    "delay_force",
+    "guide_free_motion",
+    "hold_force",
+    "model_based_estimate",
+    "scale_force",
+    "synthetic_contact_task",
+    "synthetic_impedance",
+    "synthetic_writing",
+]
 
 Array = NDArray[np.float64]
 
@@ -503,3 +516,16 @@ def synthetic_contact_task(
         "edge_intervals": d["edge_intervals"],
     }
     return Demonstration(t=d["t"], p=d["p"], f=d["f"], truth=truth)
+
+
+from .recording_effects import (  # noqa: E402  (re-exported: the effects of real recordings)
+    add_free_space_force,
+    compliant_tool,
+    cut_to_contact,
+    delay_force,
+    guide_free_motion,
+    hold_force,
+    model_based_estimate,
+    scale_force,
+    synthetic_writing,
+)

@@ -194,7 +194,9 @@ class Segment:
             tangential_path=Path._view(d["tangential_path"]),
             unidentified_reason=d.get("unidentified_reason"),
             normal_std_err_deg=d.get("normal_std_err_deg"),
-            stiffness_interval=None if d.get("stiffness_interval") is None else _pair(d["stiffness_interval"]),
+            stiffness_interval=(
+                None if d.get("stiffness_interval") is None else _pair(d["stiffness_interval"])
+            ),
         )
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -126,7 +127,10 @@ def load_settings(path: str | os.PathLike[str]) -> dict[str, Any]:
         raise DataError(f"config: cannot read {os.fspath(path)!r}: {e.strerror}", "config") from None
     try:
         if p.suffix.lower() == ".toml":
-            import tomllib
+            if sys.version_info >= (3, 11):
+                import tomllib
+            else:  # pragma: no cover - Python 3.10
+                import tomli as tomllib
 
             data: Any = tomllib.loads(raw.decode("utf-8"))
         else:
