@@ -15,6 +15,10 @@ def rolling_wls(
     ridge: NDArray[np.float64],
     diagnostics: bool = True,
 ) -> tuple[NDArray[np.float64], dict[str, NDArray[Any]] | None]: ...
+def read_csv_table(
+    data: bytes, delimiter: str | None = None
+) -> tuple[list[str], NDArray[np.float64], str, bool]: ...
+def csv_dialect(data: bytes, delimiter: str | None = None) -> tuple[str, bool]: ...
 def estimate_impedance(
     t: NDArray[np.float64],
     p: NDArray[np.float64],

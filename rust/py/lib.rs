@@ -7,6 +7,7 @@
 
 mod conv;
 mod estimation;
+mod io;
 mod linalg;
 mod program;
 mod replay;
@@ -21,6 +22,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     linalg::register(m)?;
     estimation::register(m)?;
+    io::register(m)?;
     program::register(m)?;
     replay::register(m)?;
     teacher::register(m)?;

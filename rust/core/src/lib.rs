@@ -13,6 +13,7 @@ pub mod control;
 pub mod datasets;
 pub mod error;
 pub mod estimation;
+pub mod io;
 pub mod linalg;
 pub mod model;
 pub mod program;
