@@ -71,7 +71,7 @@ def test_truncated_and_malformed_csv(tmp_path: Path, rng: np.random.Generator) -
         sr.Demonstration.load(path)
     assert e.value.field == "fy" and e.value.index == 2
     path.write_text("a,b,c\n1,2,3\n")
-    with pytest.raises(sr.DataError, match="header must start with t,x,y,z,fx,fy,fz"):
+    with pytest.raises(sr.DataError, match="t: no column for t in the header"):
         sr.Demonstration.load(path)
     path.write_text("")
     with pytest.raises(sr.DataError, match="empty file"):
@@ -107,3 +107,178 @@ def test_meta_round_trips(tmp_path: Path, suffix: str) -> None:
     assert sr.Demonstration.load(tmp_path / f"m{suffix}").meta == meta
     if suffix == ".csv":
         assert (tmp_path / "m.meta.json").exists()
+
+
+# ------------------------------------------------------------ CSV layouts
+
+
+def _write(path: Path, header: list[str], rows: np.ndarray, sep: str = ",", comma: bool = False) -> None:
+    """A table written independently of segreplay's writer (Python's repr of each float)."""
+
+    def cell(v: float) -> str:
+        text = repr(float(v))
+        return text.replace(".", ",") if comma else text
+
+    lines = [sep.join(header)] + [sep.join(cell(v) for v in r) for r in rows]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def test_fast_reader_matches_numpy_loadtxt(tmp_path: Path, rng: np.random.Generator) -> None:
+    d = make_demo(rng, n=500)
+    path = tmp_path / "d.csv"
+    d.save(path)
+    ref = np.loadtxt(path, delimiter=",", skiprows=1)
+    back = sr.Demonstration.load(path)
+    got = np.column_stack([back.t, back.p, back.f, back.q, back.tau])
+    np.testing.assert_array_equal(got, ref)
+    assert "source" not in back.meta  # DESIGN.md's own layout: nothing to report
+
+
+@pytest.mark.parametrize(
+    ("header", "sep", "comma", "scale"),
+    [
+        (["time", "px", "py", "pz", "Fx", "Fy", "Fz"], ",", False, [1, 1, 1, 1, 1, 1, 1]),
+        (["timestamp", "pos_x", "pos_y", "pos_z", "force_x", "force_y", "force_z"], ";", True, [1] * 7),
+        (
+            ["t_ms", "x_mm", "y_mm", "z_mm", "fx_N", "fy_N", "fz_N"],
+            "\t",
+            False,
+            [1e-3, 1e-3, 1e-3, 1e-3, 1, 1, 1],
+        ),
+        (
+            ["time[us]", "X(cm)", "Y(cm)", "Z(cm)", "Fx[kN]", "Fy[kN]", "Fz[kN]"],
+            " ",
+            False,
+            [1e-6] + [1e-2] * 3 + [1e3] * 3,
+        ),
+        (
+            ["stamp", "tcp.x", "tcp.y", "tcp.z", "wrench.force.x", "wrench.force.y", "wrench.force.z"],
+            ";",
+            False,
+            [1] * 7,
+        ),
+    ],
+)
+def test_common_layouts_are_recognised(
+    tmp_path: Path, rng: np.random.Generator, header: list[str], sep: str, comma: bool, scale: list[float]
+) -> None:
+    d = make_demo(rng, n=60, joints=False)
+    raw = np.column_stack([d.t, d.p, d.f]) / np.asarray(scale, dtype=float)
+    path = tmp_path / "rec.csv"
+    _write(path, header, raw, sep, comma)
+    back = sr.Demonstration.load(path)
+    np.testing.assert_allclose(
+        np.column_stack([back.t, back.p, back.f]), np.column_stack([d.t, d.p, d.f]), rtol=1e-14, atol=0
+    )
+    src = back.meta["source"]
+    assert src["format"] == "csv" and src["delimiter"] == sep and src["decimal"] == ("," if comma else ".")
+    assert list(src["columns"]) == ["t", "x", "y", "z", "fx", "fy", "fz"]
+    assert list(src["columns"].values()) == header
+    assert src["scale"] == {r: s for r, s in zip(src["columns"], scale, strict=True) if s != 1}
+
+
+def test_joint_columns_units_and_numbering(tmp_path: Path, rng: np.random.Generator) -> None:
+    d = make_demo(rng, n=40)
+    assert d.q is not None and d.tau is not None
+    header = [
+        "t",
+        "x",
+        "y",
+        "z",
+        "fx",
+        "fy",
+        "fz",
+        "joint2_deg",
+        "joint1_deg",
+        "effort1 [Nmm]",
+        "effort2 [Nmm]",
+        "note",
+    ]
+    rows = np.column_stack([d.t, d.p, d.f, np.degrees(d.q[:, ::-1]), d.tau * 1e3, np.zeros(40)])
+    path = tmp_path / "j.csv"
+    _write(path, header, rows)
+    back = sr.Demonstration.load(path)
+    assert back.q is not None and back.tau is not None
+    np.testing.assert_allclose(back.q, d.q, rtol=1e-14)
+    np.testing.assert_allclose(back.tau, d.tau, rtol=1e-14)
+    assert back.meta["source"]["ignored"] == ["note"]
+    _write(path, ["t", "x", "y", "z", "fx", "fy", "fz", "q1", "q3"], rows[:, :9])
+    with pytest.raises(sr.DataError, match=r"q: joint columns q1, q3: expected q1\.\.q2") as e:
+        sr.Demonstration.load(path)
+    assert e.value.field == "q"
+
+
+def test_user_named_columns(tmp_path: Path, rng: np.random.Generator) -> None:
+    d = make_demo(rng, n=30, joints=False)
+    header = ["stamp_s", "a", "b", "c", "x", "fx", "fy", "fz"]
+    rows = np.column_stack([d.t, d.p * 1e3, np.zeros(30), d.f])
+    path = tmp_path / "u.csv"
+    _write(path, header, rows)
+    with pytest.raises(sr.DataError, match=r"y: no column for y in the header \(stamp_s, a, b") as e:
+        sr.Demonstration.load(path)
+    assert e.value.field == "y"
+    back = sr.Demonstration.load(path, columns={"x": "a:mm", "y": "b:mm", "z": "c:mm"})
+    np.testing.assert_allclose(back.p, d.p, rtol=1e-14)
+    assert back.meta["source"]["ignored"] == ["x"]
+    same = sr.Demonstration.load(path, columns="x=A:mm, y=b:mm,z=c:mm")  # names match without case
+    np.testing.assert_array_equal(same.p, back.p)
+    for columns, match in [
+        ({"w": "a"}, "unknown role 'w'"),
+        ({"x": "nope"}, r"x=nope: no column 'nope' in the header"),
+        ({"x": "a", "y": "a"}, "'a' given for both x and y"),
+        ("x", "expected ROLE=NAME"),
+    ]:
+        with pytest.raises(sr.DataError, match=match) as e:
+            sr.Demonstration.load(path, columns=columns)
+        assert e.value.field == "columns"
+    d.save(tmp_path / "n.npz")
+    with pytest.raises(sr.DataError, match="only CSV files take columns="):
+        sr.Demonstration.load(tmp_path / "n.npz", columns={"x": "a"})
+
+
+def test_ambiguous_header_lists_the_candidates(tmp_path: Path) -> None:
+    path = tmp_path / "a.csv"
+    path.write_text("t,x,px,y,z,fx,fy,fz,force_z\n" + "0,1,2,3,4,5,6,7,8\n")
+    with pytest.raises(sr.DataError) as e:
+        sr.Demonstration.load(path)
+    msg = str(e.value)
+    assert "\n" not in msg and e.value.field == "x"
+    assert "x: ambiguous header, candidates 'x', 'px'" in msg and "--columns x=NAME" in msg
+    back = sr.Demonstration.load(path, columns={"x": "px", "fz": "force_z"})
+    assert back.p.tolist() == [[2.0, 3.0, 4.0]] and back.f.tolist() == [[5.0, 6.0, 8.0]]
+    assert back.meta["source"]["ignored"] == ["x", "fz"]
+
+
+def test_bad_cells_name_column_and_row_in_every_dialect(tmp_path: Path) -> None:
+    path = tmp_path / "b.csv"
+    header = "time;px;py;pz;Fx;Fy;Fz"
+    path.write_text(header + "\n0,0;1;2;3;4;5;6\n\n0,1;1;2;3;x4;5;6\n")
+    with pytest.raises(sr.DataError, match=r"column 'Fx', row 2: not a number \('x4'\)") as e:
+        sr.Demonstration.load(path)
+    assert (e.value.field, e.value.index) == ("Fx", 2)
+    path.write_text("t x y z fx fy fz\n0 1 2 3 4 5 6\n1 1 2 3 4 5\n")
+    with pytest.raises(sr.DataError, match="row 1 has 6 values, expected 7") as e:
+        sr.Demonstration.load(path)
+    assert e.value.index == 1
+    # Quoted cells, a byte-order mark, CRLF and trailing delimiters are read.
+    path.write_bytes(b'\xef\xbb\xbf"t","x","y","z","fx","fy","fz",\r\n"0",1,2,3,4,5,6,\r\n')
+    assert sr.Demonstration.load(path).p.tolist() == [[1.0, 2.0, 3.0]]
+
+
+def test_a_number_only_python_reads_still_fails_in_one_line(tmp_path: Path) -> None:
+    # Python's float() takes "1_0"; the Rust reader does not, so the scanner
+    # finds nothing and the reader's own error (column and row) is raised.
+    path = tmp_path / "u.csv"
+    path.write_text("t,x,y,z,fx,fy,fz\n0,1_0,2,3,4,5,6\n")
+    with pytest.raises(sr.DataError, match=r"u\.csv: x: not a number") as e:
+        sr.Demonstration.load(path)
+    assert (e.value.field, e.value.index) == ("x", 0)
+
+
+def test_non_utf8_and_unreadable(tmp_path: Path) -> None:
+    path = tmp_path / "bin.csv"
+    path.write_bytes(b"t,x,y,z,fx,fy,fz\n0,1,2,3,4,5,\xff\n")
+    with pytest.raises(sr.DataError, match="not a text CSV file"):
+        sr.Demonstration.load(path)
+    with pytest.raises(FileNotFoundError):
+        sr.Demonstration.load(tmp_path / "missing.csv")

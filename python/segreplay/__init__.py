@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from . import _core, datasets, sim
 from .demonstration import Demonstration
-from .errors import DataError, SegreplayError
+from .errors import DataError, SegreplayError, SegreplayWarning
 from .estimation import (
     ImpedanceEstimate,
     WlsDiagnostics,
@@ -38,6 +38,7 @@ __all__ = [
     "ReplayTrace",
     "SegmentationAnalysis",
     "SegreplayError",
+    "SegreplayWarning",
     "TaskProgram",
     "TeacherRun",
     "WlsDiagnostics",

@@ -7,7 +7,8 @@ line on stderr without a traceback; 2 a usage error (argparse); 130 Ctrl-C.
 Commands write every output file through :func:`output_path` (atomic: on an
 error no partial file is left behind) and report long runs with
 :func:`segreplay.progress.stage` / :class:`segreplay.progress.Progress`
-(silenced by ``--quiet``).
+(silenced by ``--quiet``). A warning (:class:`segreplay.SegreplayWarning`:
+data that look like a common mistake) is one ``warning: …`` line on stderr.
 
 Adding a subcommand
 -------------------
@@ -24,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -31,13 +33,15 @@ from . import __version__
 from .cli_options import (
     Handler,
     add_bag_arguments,
+    add_csv_arguments,
     add_input_arguments,
     bag_options,
     load_input,
+    load_options,
     output_path,
 )
 from .commands import register_analyze, register_demo, register_replay
-from .errors import SegreplayError
+from .errors import SegreplayError, SegreplayWarning
 from .inspection import describe, format_description
 
 __all__ = [
@@ -66,12 +70,13 @@ def _register_inspect(sub: Any) -> None:
     )
     p.add_argument("file", metavar="FILE")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    add_csv_arguments(p)
     add_bag_arguments(p)
     p.set_defaults(handler=_inspect)
 
 
 def _inspect(args: argparse.Namespace) -> int:
-    d = describe(args.file, **bag_options(args))
+    d = describe(args.file, **load_options(args))
     print(json.dumps(d, indent=2) if args.json else format_description(d))
     return 0
 
@@ -112,6 +117,18 @@ def error_line(e: BaseException) -> str:
     return " ".join(text.split())
 
 
+def _show_warning(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: Any = None,
+    line: str | None = None,
+) -> None:
+    """A warning as one ``warning: …`` line on stderr (no source line)."""
+    print(f"warning: {' '.join(str(message).split())}", file=sys.stderr)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``segreplay`` with ``argv`` (default ``sys.argv[1:]``); returns the exit code."""
     parser = build_parser()
@@ -120,15 +137,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as e:  # --help, --version (0) or a usage error (2)
         return int(e.code) if isinstance(e.code, int) else 2
     handler: Handler = args.handler
-    try:
-        return handler(args)
-    except (SegreplayError, OSError, ValueError) as e:
-        sys.stdout.flush()
-        print(f"error: {error_line(e)}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print("error: interrupted", file=sys.stderr)
-        return 130
+    with warnings.catch_warnings():
+        warnings.simplefilter("default", SegreplayWarning)
+        warnings.showwarning = _show_warning
+        try:
+            return handler(args)
+        except (SegreplayError, OSError, ValueError) as e:
+            sys.stdout.flush()
+            print(f"error: {error_line(e)}", file=sys.stderr)
+            return 1
+        except KeyboardInterrupt:
+            print("error: interrupted", file=sys.stderr)
+            return 130
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Options and helpers shared by the ``segreplay`` subcommands: the
-demonstration input (file or ROS 2 bag, with topic/frame choices) and its
-preprocessing, and atomic output paths."""
+demonstration input (a CSV with its column choices, a ROS 2 bag with its
+topic/frame choices) and its preprocessing, and atomic output paths."""
 
 from __future__ import annotations
 
@@ -8,11 +8,22 @@ import argparse
 from collections.abc import Callable
 from typing import Any
 
+from .columns import describe_layout, parse_columns_option
 from .demonstration import Demonstration
 from .fileio import atomic_path
 from .preprocess import Preprocessing, preprocess
 
-__all__ = ["Handler", "add_bag_arguments", "add_input_arguments", "bag_options", "load_input", "output_path"]
+__all__ = [
+    "Handler",
+    "add_bag_arguments",
+    "add_csv_arguments",
+    "add_input_arguments",
+    "bag_options",
+    "layout_note",
+    "load_input",
+    "load_options",
+    "output_path",
+]
 
 output_path = atomic_path
 """``with output_path(path) as tmp:`` write ``tmp``; it is renamed onto ``path`` only on success."""
@@ -66,11 +77,45 @@ def bag_options(args: argparse.Namespace) -> dict[str, Any]:
     return opts
 
 
+def add_csv_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--columns``: which CSV column is which (:mod:`segreplay.columns`)."""
+    g = parser.add_argument_group("CSV files")
+    g.add_argument(
+        "--columns",
+        metavar="ROLE=NAME,...",
+        help=(
+            "the column of each role where the header does not say it (recognised: t/time/timestamp, "
+            "x/px/pos_x, fx/force_x, q1/joint1, tau1/torque1, units in the name such as t_ms, x_mm, fx_N); "
+            "ROLE is t, x, y, z, fx, fy, fz, q1.., tau1..; NAME:UNIT gives a unit, e.g. t=time:ms,x=px:mm"
+        ),
+    )
+
+
+def load_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The keyword arguments of :meth:`Demonstration.load` set on the command line
+    (``columns`` and the bag options)."""
+    opts = bag_options(args)
+    columns = getattr(args, "columns", None)
+    if columns is not None:
+        opts["columns"] = parse_columns_option(columns)
+    return opts
+
+
+def layout_note(demo: Demonstration) -> str | None:
+    """``columns t=time_ms (ms, ×0.001), x=px, ...`` when a CSV's layout was not DESIGN.md's own."""
+    source = demo.meta.get("source")
+    if not isinstance(source, dict) or source.get("format") != "csv":
+        return None
+    return "columns " + describe_layout(source)
+
+
 def add_input_arguments(parser: argparse.ArgumentParser) -> None:
-    """A demonstration argument ``DEMO`` plus the bag and preprocessing options (for :func:`load_input`)."""
+    """A demonstration argument ``DEMO`` plus the CSV, bag and preprocessing options
+    (for :func:`load_input`)."""
     parser.add_argument(
         "demo", metavar="DEMO", help="demonstration: .csv, .npz, ROS 2 bag dir, .mcap or .db3"
     )
+    add_csv_arguments(parser)
     add_bag_arguments(parser)
     g = parser.add_argument_group("preprocessing")
     g.add_argument(
@@ -89,8 +134,9 @@ def add_input_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def load_input(args: argparse.Namespace) -> tuple[Demonstration, Preprocessing]:
-    """Load ``args.demo`` (with the bag options) and preprocess it (with the preprocessing options)."""
-    demo = Demonstration.load(args.demo, **bag_options(args))
+    """Load ``args.demo`` (with the CSV and bag options) and preprocess it (with the
+    preprocessing options)."""
+    demo = Demonstration.load(args.demo, **load_options(args))
     return preprocess(
         demo, force_on=args.force_on, rate=args.rate, remove_bias=not args.keep_bias, drift=not args.no_drift
     )

@@ -9,7 +9,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from .cli_options import add_input_arguments, load_input, output_path
+from .cli_options import add_input_arguments, layout_note, load_input, output_path
 from .demonstration import Demonstration
 from .errors import DataError
 from .estimation import estimate_impedance
@@ -110,6 +110,8 @@ def _analyze(args: argparse.Namespace) -> int:
             write_figures(Path(args.plot), demo, program)
     kinds = [s.kind for s in program.segments]
     done = [f"{report.n_out} samples at {report.rate:.0f} Hz"]
+    if (note := layout_note(demo)) is not None:
+        done.append(note)
     if report.resampled:
         done.append(f"resampled from {report.rate_in:.0f} Hz")
     if report.bias is not None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import zipfile
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -12,9 +13,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .columns import resolve_columns
 from .errors import DataError
 from .fileio import atomic_path, dumps_truth, meta_path, read_csv_table, truth_path, write_csv_table
 from .linalg import as_float64
+from .plausibility import warn_if_millimetres
 
 __all__ = ["Demonstration", "check_rows", "check_time"]
 
@@ -162,24 +165,51 @@ class Demonstration:
             raise DataError(f"{target}: unknown demonstration format {suffix!r} (use .csv or .npz)", "path")
 
     @classmethod
-    def load(cls, path: str | os.PathLike[str], **bag_options: Any) -> Demonstration:
-        """Read a demonstration: ``.csv`` (with ``NAME.truth.json`` and ``NAME.meta.json``
-        if present), ``.npz``, or a ROS 2 bag (a directory, ``.mcap`` or ``.db3``).
+    def load(
+        cls,
+        path: str | os.PathLike[str],
+        *,
+        columns: Mapping[str, str] | str | None = None,
+        **bag_options: Any,
+    ) -> Demonstration:
+        """Read a demonstration: a CSV table (with ``NAME.truth.json`` and
+        ``NAME.meta.json`` if present), ``.npz``, or a ROS 2 bag (a directory,
+        ``.mcap`` or ``.db3``).
+
+        A CSV's delimiter (``,`` ``;`` tab or whitespace, with a decimal comma
+        where the delimiter is not a comma) and its columns are recognised
+        from the header (:mod:`segreplay.columns`: ``time``/``t_ms``,
+        ``px``/``pos_x``/``x_mm``, ``Fx``/``force_x``/``fx_N``, ...; units are
+        converted to SI). Anything but DESIGN.md's own layout is recorded in
+        ``meta["source"]`` (delimiter, the column used for each role, units,
+        scale factors, ignored columns).
 
         Parameters
         ----------
         path : path
             The file or bag directory; the format follows from the suffix.
+        columns : mapping or str, optional
+            CSV only: the column of a role, where the header's names are not
+            recognised or are ambiguous: ``{"t": "time", "x": "px:mm"}`` or
+            ``"t=time,x=px:mm"`` (``NAME:UNIT`` gives a unit the name lacks).
         **bag_options
             For bags only: ``wrench_topic``, ``pose_topic``, ``wrench_frame``,
             ``tool_frame``, ``base_frame``, ``align``, ``time_source`` (see
             :func:`segreplay.rosbag.load_bag`).
 
+        Warns
+        -----
+        SegreplayWarning
+            The positions span tens of metres or more: millimetres taken for
+            metres? (:func:`segreplay.plausibility.warn_if_millimetres`).
+
         Raises
         ------
         DataError
             Unknown format, a malformed or truncated file (naming the column
-            and first bad row), invalid data, or bag options for a CSV/NPZ.
+            and first bad row), a header whose roles are missing or ambiguous
+            (naming the role and the candidates), invalid data, ``columns``
+            for a file that is not a CSV, or bag options for a CSV/NPZ.
         OSError
             The file cannot be read.
         """
@@ -188,53 +218,81 @@ class Demonstration:
         if source.is_dir() or suffix in (".mcap", ".db3"):
             from .rosbag import load_bag
 
-            return load_bag(source, **bag_options)
+            if columns is not None:
+                raise DataError("columns: only CSV files take columns=, not ROS 2 bags", "columns")
+            demo = load_bag(source, **bag_options)
+            warn_if_millimetres(demo, source)
+            return demo
+        if columns is not None and suffix != ".csv":
+            raise DataError(f"columns: only CSV files take columns=, not {suffix or 'this'} files", "columns")
         if bag_options:
             name = next(iter(bag_options))
             raise DataError(f"{name}: only ROS 2 bags take {name}=, not {suffix or 'this'} files", name)
         if suffix == ".csv":
-            header, table = read_csv_table(source)
-            qcols = [i for i, h in enumerate(header) if h.startswith("q")]
-            tcols = [i for i, h in enumerate(header) if h.startswith("tau")]
-            known = set(range(7)) | set(qcols) | set(tcols)
-            extra = [header[i] for i in range(len(header)) if i not in known]
-            if extra:
-                raise DataError(f"{source}: unknown column {extra[0]!r}", extra[0])
-            truth = _read_json_beside(truth_path(source), "truth")
-            meta = _read_json_beside(meta_path(source), "meta")
-            return cls(
-                t=table[:, 0],
-                p=table[:, 1:4],
-                f=table[:, 4:7],
-                q=table[:, qcols] if qcols else None,
-                tau=table[:, tcols] if tcols else None,
-                truth=truth,
-                meta=meta,
+            demo = cls._load_csv(source, columns)
+        elif suffix == ".npz":
+            demo = cls._load_npz(source)
+        else:
+            raise DataError(
+                f"{source}: unknown demonstration format {suffix!r} (use .csv, .npz or a ROS 2 bag)", "path"
             )
-        if suffix == ".npz":
-            try:
-                with np.load(source, allow_pickle=False) as z:
-                    missing = [k for k in ("t", "p", "f") if k not in z.files]
-                    if missing:
-                        raise DataError(f"{source}: missing array {missing[0]!r}", missing[0])
-                    truth = json.loads(str(z["truth"])) if "truth" in z.files else {}
-                    meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
-                    return cls(
-                        t=z["t"],
-                        p=z["p"],
-                        f=z["f"],
-                        q=z["q"] if "q" in z.files else None,
-                        tau=z["tau"] if "tau" in z.files else None,
-                        truth=truth,
-                        meta=meta,
-                    )
-            except (zipfile.BadZipFile, EOFError, ValueError) as e:
-                if isinstance(e, DataError):
-                    raise
-                raise DataError(f"{source}: not a readable .npz file ({e})", "path") from None
-        raise DataError(
-            f"{source}: unknown demonstration format {suffix!r} (use .csv, .npz or a ROS 2 bag)", "path"
+        warn_if_millimetres(demo, source)
+        return demo
+
+    @classmethod
+    def _load_csv(cls, source: Path, columns: Mapping[str, str] | str | None) -> Demonstration:
+        table = read_csv_table(source)
+        try:
+            layout = resolve_columns(table.header, columns)
+        except DataError as e:
+            raise DataError(f"{source}: {e}", e.field, e.index) from None
+        values = table.values
+
+        def cols(roles: list[str]) -> NDArray[np.float64]:
+            out = values[:, [layout.index[r] for r in roles]]
+            scale = [layout.scale.get(r, 1.0) for r in roles]
+            return out * np.asarray(scale) if any(s != 1.0 for s in scale) else out
+
+        truth = _read_json_beside(truth_path(source), "truth")
+        meta = _read_json_beside(meta_path(source), "meta")
+        if not layout.default or table.delimiter != "," or table.decimal_comma:
+            record = {"format": "csv", "path": str(source), "delimiter": table.delimiter}
+            record["decimal"] = "," if table.decimal_comma else "."
+            meta.setdefault("source", {**record, **layout.to_dict()})
+        q_roles = [f"q{i}" for i in range(1, layout.joints + 1)]
+        tau_roles = [f"tau{i}" for i in range(1, layout.torques + 1)]
+        return cls(
+            t=cols(["t"])[:, 0],
+            p=cols(["x", "y", "z"]),
+            f=cols(["fx", "fy", "fz"]),
+            q=cols(q_roles) if q_roles else None,
+            tau=cols(tau_roles) if tau_roles else None,
+            truth=truth,
+            meta=meta,
         )
+
+    @classmethod
+    def _load_npz(cls, source: Path) -> Demonstration:
+        try:
+            with np.load(source, allow_pickle=False) as z:
+                missing = [k for k in ("t", "p", "f") if k not in z.files]
+                if missing:
+                    raise DataError(f"{source}: missing array {missing[0]!r}", missing[0])
+                truth = json.loads(str(z["truth"])) if "truth" in z.files else {}
+                meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
+                return cls(
+                    t=z["t"],
+                    p=z["p"],
+                    f=z["f"],
+                    q=z["q"] if "q" in z.files else None,
+                    tau=z["tau"] if "tau" in z.files else None,
+                    truth=truth,
+                    meta=meta,
+                )
+        except (zipfile.BadZipFile, EOFError, ValueError) as e:
+            if isinstance(e, DataError):
+                raise
+            raise DataError(f"{source}: not a readable .npz file ({e})", "path") from None
 
 
 def _read_json_beside(path: Path, field: str) -> dict[str, Any]:

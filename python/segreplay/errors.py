@@ -4,11 +4,13 @@ Every error segreplay raises on purpose derives from :class:`SegreplayError`,
 so ``except sr.SegreplayError`` catches them all. Bad input data raise
 :class:`DataError`, which is also a :class:`ValueError` and names the field
 (argument or column) and, where there is one, the first bad index (row).
+Data that are usable but look like a common mistake (a force of the wrong
+sign, millimetres taken for metres) give a :class:`SegreplayWarning`.
 """
 
 from __future__ import annotations
 
-__all__ = ["DataError", "SegreplayError"]
+__all__ = ["DataError", "SegreplayError", "SegreplayWarning"]
 
 
 class SegreplayError(Exception):
@@ -30,3 +32,9 @@ class DataError(SegreplayError, ValueError):
         super().__init__(message)
         self.field = field
         self.index = index
+
+
+class SegreplayWarning(UserWarning):
+    """Data that look like a common mistake (a reversed force, millimetres for
+    metres): usable, but probably not what was meant. The CLI prints each as
+    one ``warning: …`` line on stderr."""

@@ -1,4 +1,4 @@
-"""Reading and writing demonstrations: CSV (+ ``NAME.truth.json``) and NPZ.
+"""Reading and writing demonstration files: CSV tables (+ ``NAME.truth.json``), atomic writes.
 
 Every writer is atomic: it writes a temporary file beside the target and
 renames it into place, so a failure never leaves a partial file behind.
@@ -7,21 +7,31 @@ renames it into place, so a failure never leaves a partial file behind.
 from __future__ import annotations
 
 import contextlib
+import csv
 import json
 import os
+import re
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
+from . import _core
+from .columns import BASE_ROLES
 from .errors import DataError
 
-__all__ = ["atomic_path", "meta_path", "read_csv_table", "truth_path", "write_csv_table"]
-
-BASE_COLUMNS = ("t", "x", "y", "z", "fx", "fy", "fz")
+__all__ = [
+    "CsvTable",
+    "atomic_path",
+    "csv_header",
+    "meta_path",
+    "read_csv_table",
+    "truth_path",
+    "write_csv_table",
+]
 
 
 @contextlib.contextmanager
@@ -74,54 +84,121 @@ def write_csv_table(path: Path, header: list[str], table: NDArray[np.float64]) -
     np.savetxt(path, table, delimiter=",", header=",".join(header), comments="", fmt="%.17g")
 
 
-def read_csv_table(path: Path) -> tuple[list[str], NDArray[np.float64]]:
-    """The header and the numeric rows of a demonstration CSV.
+class CsvTable(NamedTuple):
+    """The header and numbers of a delimited text table (see :func:`read_csv_table`)."""
+
+    header: list[str]
+    values: NDArray[np.float64]
+    """(rows, columns) float64."""
+    delimiter: str
+    """``","``, ``";"``, ``"\\t"`` or ``" "`` (runs of whitespace)."""
+    decimal_comma: bool
+    """Numbers are written ``0,25``."""
+
+
+_LINE_ENDS = re.compile(r"\r\n|\r|\n")
+
+
+def read_csv_table(path: Path) -> CsvTable:
+    """The header and the numeric rows of a demonstration table.
+
+    The delimiter (``,`` ``;`` tab or whitespace) and a decimal comma are
+    detected. The parse runs in the Rust core (``segreplay::io``); when it
+    fails, the rows are scanned again here to name the first bad one.
 
     Raises :class:`DataError` naming the column and the first bad row for a
-    wrong header, a short (truncated) row or a non-numeric cell.
+    missing header, a short (truncated) row or a non-numeric cell;
+    ``OSError`` when the file cannot be read.
     """
+    data = path.read_bytes()
+    if not data.strip():
+        raise DataError(f"{path}: empty file, expected a header {','.join(BASE_ROLES)}", str(path))
+    if not data.endswith((b"\n", b"\r")):
+        # A cut inside a number still parses: only the missing line end tells.
+        rows = _rows(_text(path, data))[1]
+        if rows:
+            last = len(rows) - 1
+            raise DataError(
+                f"{path}: row {last} has no line end: truncated? (add a final newline if complete)",
+                "row",
+                last,
+            )
     try:
-        text = path.read_text(encoding="utf-8")
+        header, values, delimiter, decimal_comma = _core.read_csv_table(data)
+    except DataError as e:
+        _scan(path, data)
+        raise DataError(f"{path}: {e}", e.field, e.index) from None
+    return CsvTable(header, values, delimiter, decimal_comma)
+
+
+def csv_header(path: Path) -> list[str]:
+    """The column names of a table's header line (its delimiter detected), without reading the rows."""
+    with path.open("rb") as fh:
+        head = fh.read(1 << 16)
+    text = head.decode("utf-8-sig", errors="replace")
+    delimiter, _ = _core.csv_dialect(head)
+    return [h.strip() for h in _cells(_rows(text)[0], delimiter)]
+
+
+def _text(path: Path, data: bytes) -> str:
+    try:
+        return data.decode("utf-8-sig")
     except UnicodeDecodeError as e:
         raise DataError(f"{path}: not a text CSV file ({e.reason})", str(path)) from None
-    lines = text.splitlines()
-    if not lines:
-        raise DataError(f"{path}: empty file, expected a header {','.join(BASE_COLUMNS)}", str(path))
-    header = [h.strip() for h in lines[0].split(",")]
-    if tuple(header[:7]) != BASE_COLUMNS:
-        want = ",".join(BASE_COLUMNS)
-        raise DataError(f"{path}: header must start with {want}, got {lines[0][:80]!r}", "header")
-    if len(lines) > 1 and not text.endswith(("\n", "\r")):
-        # A cut inside a number still parses: only the missing line end tells.
-        raise DataError(
-            f"{path}: row {len(lines) - 2} has no line end: truncated? (add a final newline if complete)",
-            "row",
-            len(lines) - 2,
-        )
-    rows: list[list[float]] = []
-    for r, line in enumerate(lines[1:]):
+
+
+def _rows(text: str) -> tuple[str, list[str]]:
+    """The header line and the lines after it (the first line that is not blank is the header)."""
+    lines = _LINE_ENDS.split(text)
+    if lines and lines[-1] == "":
+        lines.pop()
+    first = next((i for i, line in enumerate(lines) if line.strip()), len(lines))
+    return (lines[first] if first < len(lines) else ""), lines[first + 1 :]
+
+
+def _scan(path: Path, data: bytes) -> None:
+    """Raises the :class:`DataError` naming the first bad row of a table the fast parser refused.
+
+    Returns without raising when the scan finds no bad row (a number only
+    Python reads, such as ``1_000``); the caller then reports the parser's
+    own error.
+    """
+    text = _text(path, data)
+    delimiter, decimal_comma = _core.csv_dialect(data)
+    header_line, lines = _rows(text)
+    header = [h.strip() for h in _cells(header_line, delimiter)]
+    while header and not header[-1]:
+        header.pop()
+    k = len(header)
+    for r, line in enumerate(lines):
         if not line.strip():
             continue
-        cells = line.split(",")
-        if len(cells) != len(header):
+        cells = _cells(line, delimiter)
+        while len(cells) > k and not cells[-1].strip():
+            cells.pop()
+        if len(cells) != k:
             raise DataError(
-                f"{path}: row {r} has {len(cells)} values, expected {len(header)} (truncated file?)", "row", r
+                f"{path}: row {r} has {len(cells)} values, expected {k} (truncated file?)", "row", r
             )
-        try:
-            rows.append([float(c) for c in cells])
-        except ValueError:
-            col = next(i for i, c in enumerate(cells) if not _is_float(c))
-            cell = cells[col].strip()[:20]
-            msg = f"{path}: column {header[col]!r}, row {r}: not a number ({cell!r})"
-            raise DataError(msg, header[col], r) from None
-    if not rows:
-        raise DataError(f"{path}: no data rows", "row")
-    return header, np.asarray(rows, dtype=np.float64)
+        for col, cell in enumerate(cells):
+            if not _is_float(cell, decimal_comma):
+                shown = cell.strip()[:20]
+                msg = f"{path}: column {header[col]!r}, row {r}: not a number ({shown!r})"
+                raise DataError(msg, header[col], r)
 
 
-def _is_float(s: str) -> bool:
+def _cells(line: str, delimiter: str) -> list[str]:
+    if delimiter == " ":
+        return [c for c in re.split(r"[ \t]+", line) if c]
     try:
-        float(s)
+        return next(csv.reader([line], delimiter=delimiter), [])
+    except csv.Error:
+        return line.split(delimiter)
+
+
+def _is_float(s: str, decimal_comma: bool = False) -> bool:
+    try:
+        float(s.replace(",", ".") if decimal_comma else s)
     except ValueError:
         return False
     return True

@@ -19,6 +19,7 @@ import numpy as np
 
 from .demonstration import Demonstration
 from .errors import DataError
+from .fileio import csv_header
 from .preprocess import detect_holds
 
 __all__ = ["describe", "format_description"]
@@ -56,11 +57,6 @@ def _describe_demo(demo: Demonstration) -> dict[str, Any]:
         if "source" in demo.meta:
             d["source"] = demo.meta["source"]
     return d
-
-
-def _columns(path: Path) -> list[str]:
-    with path.open(encoding="utf-8", errors="replace") as fh:
-        return [h.strip() for h in fh.readline().split(",")]
 
 
 def _npz_arrays(path: Path) -> dict[str, list[int]]:
@@ -165,7 +161,7 @@ def describe(path: str | os.PathLike[str], **bag_options: Any) -> dict[str, Any]
         out = _describe_demo(demo)
         out["format"] = suffix.lstrip(".")
         if suffix == ".csv":
-            out["columns"] = _columns(source)
+            out["columns"] = csv_header(source)
         elif suffix == ".npz":
             out["arrays"] = _npz_arrays(source)
     return {"file": str(source), **out}

@@ -45,6 +45,7 @@ from numpy.typing import NDArray
 
 from .demonstration import Demonstration
 from .errors import DataError
+from .plausibility import warn_if_force_reversed
 
 __all__ = ["Preprocessing", "detect_holds", "preprocess"]
 
@@ -272,6 +273,13 @@ def preprocess(
         The cleaned demonstration (truth kept; ``meta["preprocessing"]`` set)
         and the report.
 
+    Warns
+    -----
+    SegreplayWarning
+        The cleaned force looks reversed: the tool moves into its contacts
+        against it (:func:`segreplay.plausibility.warn_if_force_reversed`;
+        the other ``force_on`` is probably right).
+
     Raises
     ------
     DataError
@@ -407,4 +415,6 @@ def preprocess(
     )
     meta = dict(demo.meta)
     meta["preprocessing"] = report.to_dict()
-    return Demonstration(t=t, p=p, f=f, q=q, tau=tau, truth=demo.truth, meta=meta), report
+    clean = Demonstration(t=t, p=p, f=f, q=q, tau=tau, truth=demo.truth, meta=meta)
+    warn_if_force_reversed(clean, force_on)
+    return clean, report
