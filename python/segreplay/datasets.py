@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .errors import DataError
+from .validate import SEED_MAX, integer
 
 if TYPE_CHECKING:
     from .demonstration import Demonstration
@@ -209,7 +210,7 @@ def synthetic_impedance(
     position_noise = _nonnegative(position_noise, "position_noise")
     off = _vector(offset, "offset")
 
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(integer(seed, "seed", lo=0))
     rotation = _random_rotation(rng)
     s = rng.standard_normal(3)
     s *= DEFAULT_SKEW / np.linalg.norm(s)
@@ -471,18 +472,18 @@ def synthetic_contact_task(
         params["damping"],
         params["friction"],
         _positive(rate, "rate"),
-        int(seed),
+        integer(seed, "seed", lo=0, hi=SEED_MAX),
         _nonnegative(force_noise, "force_noise"),
         _nonnegative(position_noise, "position_noise"),
         tuple(bias.tolist()),
         (float(force_range[0]), float(force_range[1])),
-        int(strokes),
+        integer(strokes, "strokes", lo=0),
         _positive(stroke_length, "stroke_length"),
         _positive(stroke_time, "stroke_time"),
         None if lateral_amplitude is None else _nonnegative(lateral_amplitude, "lateral_amplitude"),
         _positive(stick_velocity, "stick_velocity"),
         _positive(approach_height, "approach_height"),
-        int(contacts),
+        integer(contacts, "contacts", lo=0),
         bool(scenario == "table_to_edge" if slide_into_second is None else slide_into_second),
     )
     truth = {

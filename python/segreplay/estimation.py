@@ -12,6 +12,7 @@ from . import _core
 from .demonstration import check_rows, check_time
 from .errors import DataError
 from .linalg import as_float64
+from .validate import integer
 
 __all__ = [
     "ImpedanceEstimate",
@@ -130,9 +131,7 @@ def rolling_wls(
 
 
 def _window(window: int) -> int:
-    if isinstance(window, bool) or not isinstance(window, int | np.integer):
-        raise DataError(f"window: expected an integer number of samples, got {window!r}", "window")
-    return int(window)
+    return integer(window, "window", lo=1)
 
 
 def rolling_wls_diagnostics(
@@ -301,7 +300,7 @@ def estimate_impedance(
         model,
         float(ridge),
         float(derivative_window),
-        int(derivative_order),
+        integer(derivative_order, "derivative_order", lo=0),
         None if position_noise is None else float(position_noise),
     )
     return ImpedanceEstimate(

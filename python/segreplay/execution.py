@@ -24,6 +24,7 @@ from .errors import DataError
 from .fileio import atomic_path
 from .program import TaskProgram
 from .sim import Environment
+from .validate import SEED_MAX, integer
 
 __all__ = [
     "MODES",
@@ -296,7 +297,7 @@ def replay(
         float(force_noise),
         float(angle_noise),
         float(torque_noise),
-        int(seed),
+        integer(seed, "seed", lo=0, hi=SEED_MAX),
         float(playback_stiffness) if baseline == "playback" else None,
         dict(config),
     )

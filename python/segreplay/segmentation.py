@@ -22,6 +22,7 @@ from ._schema import Array, _triple, _vec3
 from .demonstration import check_rows, check_time
 from .errors import DataError
 from .program import TaskProgram
+from .validate import integer
 
 __all__ = ["SegmentationAnalysis", "segment"]
 
@@ -209,7 +210,7 @@ def segment(
         float(window),
         model,
         float(derivative_window),
-        int(derivative_order),
+        integer(derivative_order, "derivative_order", lo=0),
         None if position_noise is None else float(position_noise),
         None if f_on is None else float(f_on),
         None if f_off is None else float(f_off),

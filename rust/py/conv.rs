@@ -1,7 +1,9 @@
 //! All conversions between Python and the core: NumPy arrays in (checked
 //! for dtype and shape, made contiguous), NumPy arrays out, and the mapping
-//! of [`CoreError`] onto the `segreplay.errors` exception tree.
+//! of [`CoreError`] onto the `segreplay.errors` exception tree; integer
+//! arguments in [`ints`].
 
+pub mod ints;
 pub mod program;
 
 use numpy::ndarray::{ArrayD, IxDyn};

@@ -8,6 +8,7 @@ use segreplay::estimation::rolling_wls::{
     rolling_wls_into, rolling_wls_theta_into, WlsConfig, WlsDiagnostics, RANK_RTOL,
 };
 
+use crate::conv::ints::int_arg;
 use crate::conv::{
     check_shape, demo_arrays, f64_array, flatten, flatten33, numpy_uninit, opt_f64_array, to_numpy, uninit_values,
     IntoPyResult,
@@ -35,11 +36,12 @@ fn rolling_wls<'py>(
     py: Python<'py>,
     phi: &Bound<'py, PyAny>,
     y: &Bound<'py, PyAny>,
-    window: usize,
+    window: &Bound<'py, PyAny>,
     weights: Option<&Bound<'py, PyAny>>,
     ridge: &Bound<'py, PyAny>,
     diagnostics: bool,
 ) -> PyResult<WlsResult<'py>> {
+    let window: usize = int_arg(py, window, "window")?;
     let phi = f64_array(py, phi, "phi")?;
     check_shape(py, &phi, "phi", &[None, None], "(N,k)")?;
     let (n, k) = (phi.shape[0], phi.shape[1]);
@@ -88,9 +90,10 @@ fn estimate_impedance<'py>(
     model: &str,
     ridge: f64,
     derivative_window: f64,
-    derivative_order: usize,
+    derivative_order: &Bound<'py, PyAny>,
     position_noise: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let derivative_order: usize = int_arg(py, derivative_order, "derivative_order")?;
     let (t, p, f) = demo_arrays(py, t, p, f)?;
     let n = t.shape[0];
     let w = opt_f64_array(py, weights, "weights")?;

@@ -7,6 +7,7 @@ use segreplay::datasets::{contact_task, ContactTaskConfig, Plane};
 use segreplay::estimation::impedance::{ImpedanceConfig, Model};
 use segreplay::program::{analyze, Analysis, SegmentConfig};
 
+use crate::conv::ints::int_arg;
 use crate::conv::{
     check_shape, data_error, demo_arrays, f64_array, flatten, flatten33, program_dict, to_numpy, IntoPyResult,
 };
@@ -35,7 +36,7 @@ fn segment<'py>(
     window: f64,
     model: &str,
     derivative_window: f64,
-    derivative_order: usize,
+    derivative_order: &Bound<'py, PyAny>,
     position_noise: Option<f64>,
     f_on: Option<f64>,
     f_off: Option<f64>,
@@ -46,6 +47,7 @@ fn segment<'py>(
     force_bias: Option<[f64; 3]>,
     path_rate: f64,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    let derivative_order: usize = int_arg(py, derivative_order, "derivative_order")?;
     let (t, p, f) = demo_arrays(py, t, p, f)?;
     let n = t.shape[0];
     let cfg = SegmentConfig {
@@ -84,20 +86,23 @@ fn synthetic_contact_task<'py>(
     damping: Vec<f64>,
     friction: Vec<f64>,
     rate: f64,
-    seed: u64,
+    seed: &Bound<'py, PyAny>,
     force_noise: f64,
     position_noise: f64,
     force_bias: [f64; 3],
     force_range: [f64; 2],
-    strokes: usize,
+    strokes: &Bound<'py, PyAny>,
     stroke_length: f64,
     stroke_time: f64,
     lateral_amplitude: Option<f64>,
     stick_velocity: f64,
     approach_height: f64,
-    contacts: usize,
+    contacts: &Bound<'py, PyAny>,
     slide_into_second: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let seed: u64 = int_arg(py, seed, "seed")?;
+    let strokes: usize = int_arg(py, strokes, "strokes")?;
+    let contacts: usize = int_arg(py, contacts, "contacts")?;
     let pts = f64_array(py, points, "points")?;
     check_shape(py, &pts, "points", &[None, Some(3)], "(S,3)")?;
     let ns = pts.shape[0];

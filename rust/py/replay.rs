@@ -10,6 +10,7 @@ use segreplay::replay::{replay, start_pose, ReplayConfig, ReplayMode, ReplaySetu
 use segreplay::rollout::RunEnd;
 use segreplay::sim::{MotorParams, Plant, PlantConfig, SensorConfig};
 
+use crate::conv::ints::int_arg;
 use crate::conv::program::{environment_from_dict, program_from_dict};
 use crate::conv::{arm_model, data_error, to_numpy, IntoPyResult};
 
@@ -78,10 +79,11 @@ fn replay_program<'py>(
     force_noise: f64,
     angle_noise: f64,
     torque_noise: f64,
-    seed: u64,
+    seed: &Bound<'py, PyAny>,
     playback_stiffness: Option<f64>,
     config: &Bound<'py, PyDict>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let seed: u64 = int_arg(py, seed, "seed")?;
     let program = program_from_dict(py, program)?;
     program.validate().py(py)?;
     let environment = environment_from_dict(py, env)?;

@@ -13,6 +13,7 @@ use segreplay::rollout::{run, ArraySetpoints, Trace};
 use segreplay::sim::{Environment, MotorParams, Plant, PlantConfig, SensorConfig, Surface};
 use segreplay::{CoreError, Result};
 
+use crate::conv::ints::int_arg;
 use crate::conv::{arm_model, check_shape, f64_array, fixed, matrix, opt_f64_array, trace_dict, IntoPyResult};
 
 /// Everything but the arrays, checked and ready to build from.
@@ -101,12 +102,16 @@ fn sim_run<'py>(
     q0: &Bound<'py, PyAny>,
     qd0: &Bound<'py, PyAny>,
     sensors: &Bound<'py, PyAny>,
-    seed: u64,
+    seed: &Bound<'py, PyAny>,
     dt: f64,
-    link_substeps: usize,
-    motor_substeps: usize,
-    solver_substeps: usize,
+    link_substeps: &Bound<'py, PyAny>,
+    motor_substeps: &Bound<'py, PyAny>,
+    solver_substeps: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let seed: u64 = int_arg(py, seed, "seed")?;
+    let link_substeps: usize = int_arg(py, link_substeps, "link_substeps")?;
+    let motor_substeps: usize = int_arg(py, motor_substeps, "motor_substeps")?;
+    let solver_substeps: usize = int_arg(py, solver_substeps, "solver_substeps")?;
     let model = arm_model(py, arm)?;
     let n = model.n();
     let m = matrix(py, motors, "motors", Some(n), 6)?;

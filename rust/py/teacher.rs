@@ -6,6 +6,7 @@ use pyo3::types::{PyDict, PyList};
 use segreplay::sim::teacher::{run_teacher, Scenario, TeacherConfig, TeacherRun, Truth};
 use segreplay::sim::{Environment, Surface};
 
+use crate::conv::ints::int_arg;
 use crate::conv::{flatten, to_numpy, IntoPyResult};
 
 /// One plane as `(point, normal, stiffness, damping, friction)`.
@@ -117,7 +118,7 @@ fn teacher_surfaces<'py>(py: Python<'py>, scenario: &str) -> PyResult<Bound<'py,
 fn simulate_teacher<'py>(
     py: Python<'py>,
     scenario: &str,
-    seed: u64,
+    seed: &Bound<'py, PyAny>,
     surfaces: Option<Vec<PlaneArgs>>,
     force_std: f64,
     position_std: f64,
@@ -126,6 +127,7 @@ fn simulate_teacher<'py>(
     torque_std: f64,
     inertia_ratio: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let seed: u64 = int_arg(py, seed, "seed")?;
     let mut config = TeacherConfig::new(Scenario::parse(scenario).py(py)?, seed);
     if let Some(list) = surfaces {
         let surfaces = list

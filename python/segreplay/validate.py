@@ -1,0 +1,52 @@
+"""Checks of arguments that must happen in Python, before the core sees them.
+
+:func:`integer` is the one check of an integer argument (a window in
+samples, a count, a seed): a float, a string, ``None`` or a ``bool`` is not
+one, and a value outside the range is a :class:`DataError` naming the
+argument, never an ``OverflowError`` or ``TypeError`` from a conversion.
+"""
+
+from __future__ import annotations
+
+import operator
+from typing import Any
+
+from .errors import DataError
+
+__all__ = ["SEED_MAX", "integer"]
+
+SEED_MAX = 2**64 - 1
+"""Largest seed: the core's generators take 64-bit seeds."""
+
+
+def integer(value: Any, name: str, lo: int | None = None, hi: int | None = None) -> int:
+    """``value`` as an ``int`` in ``[lo, hi]`` (``None``: unbounded), or a :class:`DataError` naming ``name``.
+
+    Anything with ``__index__`` (``int``, NumPy integers) is an integer;
+    ``bool`` is refused (``True`` for a window is a mistake, not a 1).
+
+    Examples
+    --------
+    >>> integer(5, "window", lo=1)
+    5
+    >>> integer(-3, "window", lo=1)
+    Traceback (most recent call last):
+    ...
+    segreplay.errors.DataError: window: expected an integer >= 1, got -3
+    """
+    want = (
+        "an integer"
+        + (f" in [{lo}, {hi}]" if lo is not None and hi is not None else "")
+        + (f" >= {lo}" if lo is not None and hi is None else "")
+        + (f" <= {hi}" if hi is not None and lo is None else "")
+    )
+    if isinstance(value, bool):
+        raise DataError(f"{name}: expected {want}, got {value!r}", name)
+    try:
+        number = operator.index(value)
+    except TypeError:
+        shown = repr(value)[:40]
+        raise DataError(f"{name}: expected {want}, got {type(value).__name__} {shown}", name) from None
+    if (lo is not None and number < lo) or (hi is not None and number > hi):
+        raise DataError(f"{name}: expected {want}, got {number}", name)
+    return number
