@@ -80,3 +80,16 @@ def test_integer_accepts_numpy_and_states_the_range() -> None:
         integer(17, "n", lo=1, hi=16)
     with pytest.raises(sr.DataError, match=r"n: expected an integer <= 3, got float 1\.5"):
         integer(1.5, "n", hi=3)
+
+
+def test_sizes_too_large_for_memory_are_data_errors(small: dict[str, Any]) -> None:
+    # Each used to ask for terabytes (an abort or MemoryError, not an error of the tree).
+    with pytest.raises(sr.DataError, match=r"more than 1e\+?0?7") as e:
+        sr.datasets.synthetic_contact_task(0, strokes=10**9)
+    assert e.value.field == "rate"
+    with pytest.raises(sr.DataError, match=r"more than 1e\+?0?7") as e:
+        sr.datasets.synthetic_impedance(0, duration=1e9)
+    assert e.value.field == "duration"
+    with pytest.raises(sr.DataError, match="more than 100 times as many") as e:
+        sr.preprocess(small["demo"], rate=1e12)
+    assert e.value.field == "rate"

@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .errors import DataError
-from .validate import SEED_MAX, integer
+from .validate import SEED_MAX, integer, real
 
 if TYPE_CHECKING:
     from .demonstration import Demonstration
@@ -33,6 +33,9 @@ DEFAULT_SKEW: float = 0.02 * DEFAULT_PRINCIPAL_STIFFNESS[0]
 DEFAULT_BIAS_STD: float = 3.0
 #: Random-phase sinusoids summed per motion axis.
 N_COMPONENTS: int = 48
+#: Most samples a synthetic recording may have (2.8 h at 1 kHz); the Rust
+#: contact task has the same bound (``segreplay::datasets::task_validate``).
+MAX_SAMPLES: int = 10**7
 
 
 @dataclass(frozen=True, eq=False)
@@ -196,6 +199,10 @@ def synthetic_impedance(
     """
     duration = _positive(duration, "duration")
     rate = _positive(rate, "rate")
+    if not duration * rate <= MAX_SAMPLES:
+        raise DataError(
+            f"duration: {duration} s at {rate} Hz is more than {MAX_SAMPLES:.0e} samples", "duration"
+        )
     n = round(duration * rate)
     if n < 2:
         raise DataError(f"duration: {duration} s at {rate} Hz gives {n} samples, need at least 2", "duration")
@@ -378,7 +385,7 @@ def contact_surfaces(scenario: str = "table", tilt_deg: float = 10.0) -> list[di
     if scenario == "table":
         return [_plane((0.45, 0.0, 0.12), (0.0, 0.0, 1.0))]
     if scenario == "tilted":
-        r = np.radians(tilt_deg)
+        r = np.radians(real(tilt_deg, "tilt_deg"))
         return [_plane((0.45, 0.0, 0.12), (-np.sin(r), 0.0, np.cos(r)))]
     if scenario == "wall":
         return [_plane((0.6, 0.0, 0.3), (-1.0, 0.0, 0.0))]

@@ -24,7 +24,7 @@ from .errors import DataError
 from .fileio import atomic_path
 from .program import TaskProgram
 from .sim import Environment
-from .validate import SEED_MAX, integer
+from .validate import SEED_MAX, integer, real
 
 __all__ = [
     "MODES",
@@ -371,10 +371,14 @@ def evaluate(
         ``impact_window`` of a first touch, N; ``contact_segments``: how many
         of the program's contact segments were reached.
     """
+    loss_threshold = real(loss_threshold, "loss_threshold")
+    loss_duration = real(loss_duration, "loss_duration", lo=0.0)
+    grace = real(grace, "grace", lo=0.0)
+    impact_window = real(impact_window, "impact_window", lo=0.0)
     env_d = _env_dict(env) if env is not None else trace.env
     normals = [_unit(s["normal"]) for s in env_d["surfaces"]]
     dt = float(np.median(np.diff(trace.t))) if trace.t.size > 1 else 1e-3
-    min_len = max(1, round(loss_duration / dt))
+    min_len = max(1, round(min(loss_duration / dt, trace.t.size + 1.0)))
     losses, reached, peak = 0, 0, 0.0
     err2: list[Array] = []
     demanded: list[Array] = []

@@ -101,15 +101,15 @@ def approach_checks(demo: _HasTPF, window: float = APPROACH_WINDOW) -> list[Appr
 
     The force is taken relative to its median over the first 2 % of the
     recording (a demonstration starts in free space; a constant bias
-    cancels) and smoothed over :data:`SMOOTHING`. A contact is a run above half the
-    largest force, when that is more than 10 noise floors; its onset is the
-    last sample before it below a fifth of the largest force. The approach is
-    the displacement over the ``window`` seconds before the onset, cut short
-    where the force was last above a fifth of the peak (so that it is free
-    motion); the force built up is the mean force
-    over the contact's part above 80 % of its own peak, minus the mean force
-    over the approach. A contact whose onset is not in the recording, or whose approach is
-    shorter than :data:`MIN_APPROACH`, is not judged.
+    cancels) and smoothed over :data:`SMOOTHING`. A contact is a run above
+    half the largest force, when that is more than 10 noise floors; its onset
+    is the last sample before it below a fifth of the largest force. The
+    approach is the displacement over the ``window`` seconds before the
+    onset, cut short where the force was last above a fifth of the peak (so
+    that it is free motion); the force built up is the mean force over the
+    contact's part above 80 % of its own peak, minus the mean force over the
+    approach. A contact whose onset is not in the recording, or whose
+    approach is shorter than :data:`MIN_APPROACH`, is not judged.
 
     Why it works: to touch a surface the tool must move into it, along the
     surface normal; the force it then exerts on the environment points into
@@ -117,6 +117,11 @@ def approach_checks(demo: _HasTPF, window: float = APPROACH_WINDOW) -> list[Appr
     make the cosine positive for every correctly signed contact, whatever
     the approach angle, and negative when the sign is reversed.
     """
+    with np.errstate(all="ignore"):  # huge or tiny values give inf/NaN cosines, which judge nothing
+        return _approach_checks(demo, window)
+
+
+def _approach_checks(demo: _HasTPF, window: float) -> list[ApproachCheck]:
     t, p, f = demo.t, demo.p, demo.f
     n = len(t)
     if n < 20:
@@ -124,7 +129,7 @@ def approach_checks(demo: _HasTPF, window: float = APPROACH_WINDOW) -> list[Appr
     rel = f - np.median(f[: max(10, n // 50)], axis=0)
     mag = np.linalg.norm(rel, axis=1)
     dt = float(np.median(np.diff(t)))
-    w = max(1, min(round(SMOOTHING / dt), n // 4)) if dt > 0 else 1
+    w = max(1, round(min(SMOOTHING / dt, n // 4))) if dt > 0 else 1
     smooth = np.convolve(mag, np.ones(w) / w, mode="same") if w > 1 else mag
     peak = float(np.max(smooth))
     noise = float(np.median(np.abs(np.diff(mag)))) / 0.6745
@@ -206,7 +211,8 @@ def warn_if_millimetres(demo: _HasTPF, source: str | os.PathLike[str] | None = N
     """Warn when the positions span more than :data:`MM_SPAN` m on an axis; returns the span, m."""
     if len(demo.p) == 0:
         return 0.0
-    span = np.ptp(demo.p, axis=0)
+    with np.errstate(all="ignore"):  # an overflowing span is still wider than MM_SPAN
+        span = np.ptp(demo.p, axis=0)
     axis = int(np.argmax(span))
     widest = float(span[axis])
     if widest > MM_SPAN:

@@ -46,6 +46,7 @@ from numpy.typing import NDArray
 from .demonstration import Demonstration
 from .errors import DataError
 from .plausibility import warn_if_force_reversed
+from .validate import real
 
 __all__ = ["Preprocessing", "detect_holds", "preprocess"]
 
@@ -283,8 +284,11 @@ def preprocess(
     Raises
     ------
     DataError
-        An unknown ``force_on``, a rate that is not positive and finite, a
-        ``bias_interval`` outside the recording, or fewer than two samples.
+        An unknown ``force_on``, a rate that is not positive and finite (or
+        that would make more than 100 times the samples), a ``bias_interval``
+        that is not a pair of times inside the recording, a ``min_quiet``,
+        ``quiet_window`` or ``max_speed`` out of range, or fewer than two
+        samples.
 
     Examples
     --------
@@ -299,6 +303,9 @@ def preprocess(
         raise DataError(f"force_on: expected 'environment' or 'tool', got {force_on!r}", "force_on")
     if len(demo) < 2:
         raise DataError(f"demo: need at least 2 samples, got {len(demo)}", "t")
+    min_quiet = real(min_quiet, "min_quiet", lo=0.0)
+    quiet_window = real(quiet_window, "quiet_window", positive=True)
+    max_speed = None if max_speed is None else real(max_speed, "max_speed", positive=True, finite=False)
     notes: list[str] = []
     t, p = demo.t, demo.p
     f = -demo.f if force_on == "tool" else demo.f.copy()
@@ -325,13 +332,18 @@ def preprocess(
     if rate is None:
         out_rate = rate_in
     else:
-        out_rate = float(rate)
-        if not np.isfinite(out_rate) or out_rate <= 0:
-            raise DataError(f"rate: expected a positive rate in Hz, got {rate!r}", "rate")
+        out_rate = real(rate, "rate", positive=True)
     resample = jitter > 1e-6 or abs(out_rate - rate_in) > 1e-9 * rate_in
     q, tau = demo.q, demo.tau
     if resample:
-        n_out = int(np.floor(duration * out_rate + 1e-9)) + 1
+        count = float(np.floor(duration * out_rate + 1e-9)) + 1.0
+        if count > max(100 * len(demo), 10**6):
+            raise DataError(
+                f"rate: {out_rate:g} Hz makes {count:.4g} samples of {len(demo)} over {duration:g} s "
+                "(more than 100 times as many)",
+                "rate",
+            )
+        n_out = int(count)
         if n_out < 2:
             raise DataError(f"rate: {out_rate:g} Hz leaves fewer than 2 samples over {duration:g} s", "rate")
         grid = t[0] + np.arange(n_out) / out_rate
@@ -354,7 +366,10 @@ def preprocess(
     drift_where: list[float] | None = None
     if remove_bias:
         if bias_interval is not None:
-            t0, t1 = (float(x) for x in bias_interval)
+            pair = list(bias_interval) if isinstance(bias_interval, tuple | list) else []
+            if len(pair) != 2:
+                raise DataError(f"bias_interval: expected (t0, t1), got {bias_interval!r}", "bias_interval")
+            t0, t1 = (real(x, "bias_interval") for x in pair)
             sel = (t >= t0) & (t <= t1)
             if t1 < t0 or sel.sum() < 1:
                 raise DataError(

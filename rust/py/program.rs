@@ -3,7 +3,7 @@
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use segreplay::datasets::{contact_task, ContactTaskConfig, Plane};
+use segreplay::datasets::{try_contact_task, ContactTaskConfig, Plane};
 use segreplay::estimation::impedance::{ImpedanceConfig, Model};
 use segreplay::program::{analyze, Analysis, SegmentConfig};
 
@@ -142,7 +142,7 @@ fn synthetic_contact_task<'py>(
         contacts,
         slide_into_second,
     };
-    let demo = py.detach(|| contact_task(&cfg));
+    let demo = py.detach(|| try_contact_task(&cfg)).py(py)?;
     let n = demo.t.len();
     let out = PyDict::new(py);
     out.set_item("t", to_numpy(py, demo.t, &[n])?)?;

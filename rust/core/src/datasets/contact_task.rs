@@ -56,7 +56,21 @@ fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
         a[0] * b[1] - a[1] * b[0],
     ]
 }
+/// [`contact_task`] after [`ContactTaskConfig::validate`]: an error instead
+/// of a meaningless or unallocatable recording.
+///
+/// # Errors
+/// [`CoreError::Data`](crate::CoreError::Data) naming the first setting out of range.
+pub fn try_contact_task(cfg: &ContactTaskConfig) -> crate::Result<ContactTask> {
+    cfg.validate()?;
+    Ok(contact_task(cfg))
+}
+
 /// Generates the demonstration (see the module docs). Deterministic for `cfg.seed`.
+///
+/// # Panics
+/// Where [`ContactTaskConfig::validate`] fails (a recording too long to
+/// allocate); use [`try_contact_task`] for settings from users.
 pub fn contact_task(cfg: &ContactTaskConfig) -> ContactTask {
     let s = &cfg.surfaces;
     let n0 = s[0].normal;

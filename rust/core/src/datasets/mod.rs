@@ -5,7 +5,8 @@
 pub mod contact_task;
 pub mod rng;
 pub mod task_config;
+pub mod task_validate;
 mod wipe_path;
 
-pub use contact_task::{contact_task, ContactTask};
+pub use contact_task::{contact_task, try_contact_task, ContactTask};
 pub use task_config::{ContactTaskConfig, Plane};
