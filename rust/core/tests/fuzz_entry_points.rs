@@ -54,7 +54,7 @@ fn recording() -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>)> {
 #[test]
 fn svd3() {
     let s = (values(0..40), 0..3usize);
-    fuzz::fuzz("svd3", 1000, 1.0, s, |(a, short)| {
+    fuzz::fuzz(file!(), "svd3", 1000, 1.0, s, |(a, short)| {
         let n = a.len() / 9;
         let (mut u, mut sv, mut vt) = (vec![0.0; 9 * n], vec![0.0; 3 * n - short.min(3 * n)], vec![0.0; 9 * n]);
         let _ = svd3_batch(&a, &mut u, &mut sv, &mut vt);
@@ -75,6 +75,7 @@ fn rolling_wls_any_input() {
         0..3usize,
     );
     fuzz::fuzz(
+        file!(),
         "rolling_wls",
         1000,
         1.0,
@@ -121,7 +122,7 @@ fn impedance_config() -> impl Strategy<Value = ImpedanceConfig> {
 #[test]
 fn impedance_estimate() {
     let s = (recording(), impedance_config(), prop::option::of(values(0..80)));
-    fuzz::fuzz("estimate_impedance", 500, 0.5, s, |((t, p, f), cfg, w)| {
+    fuzz::fuzz(file!(), "estimate_impedance", 500, 0.5, s, |((t, p, f), cfg, w)| {
         let _ = estimate_impedance(&t, &p, &f, w.as_deref(), &cfg);
         Ok(())
     });
@@ -180,7 +181,7 @@ fn segmentation() {
         segment_config(),
         0..4usize,
     );
-    fuzz::fuzz("analyze", 100, 0.2, s, |(rec, cfg, cut)| {
+    fuzz::fuzz(file!(), "analyze", 100, 0.2, s, |(rec, cfg, cut)| {
         let (t, p, f) = match &rec {
             Some(r) => (&r.0[..], &r.1[..], &r.2[..]),
             None => {
@@ -234,6 +235,7 @@ fn contact_task() {
         any::<bool>(),
     );
     fuzz::fuzz(
+        file!(),
         "contact_task",
         300,
         0.2,
@@ -311,6 +313,7 @@ fn closed_loop_simulation() {
         prop::array::uniform2(prop_oneof![Just(0.3), hostile()]),
     );
     fuzz::fuzz(
+        file!(),
         "plant + rollout",
         60,
         0.2,
@@ -382,55 +385,62 @@ fn segmented_replay() {
         prop::array::uniform4(prop_oneof![Just(f64::NAN), hostile()]),
         prop::option::of(prop::array::uniform3(hostile())),
     );
-    fuzz::fuzz("replay", 6, 0.01, s, |(surfaces, ratio, playback, knobs, shift)| {
-        let arm = ArmModel::planar2();
-        let mut program = program().clone();
-        if let Some(d) = shift {
-            for seg in &mut program.segments {
-                seg.t_start += d[0];
-                seg.t_end += d[1];
+    fuzz::fuzz(
+        file!(),
+        "replay",
+        6,
+        0.01,
+        s,
+        |(surfaces, ratio, playback, knobs, shift)| {
+            let arm = ArmModel::planar2();
+            let mut program = program().clone();
+            if let Some(d) = shift {
+                for seg in &mut program.segments {
+                    seg.t_start += d[0];
+                    seg.t_end += d[1];
+                }
             }
-        }
-        let mut rc = ReplayConfig::default();
-        for (slot, v) in [
-            &mut rc.search_distance,
-            &mut rc.approach_speed_max,
-            &mut rc.free_stiffness,
-            &mut rc.lift_timeout,
-        ]
-        .into_iter()
-        .zip(knobs)
-        {
-            if !v.is_nan() {
-                *slot = v;
+            let mut rc = ReplayConfig::default();
+            for (slot, v) in [
+                &mut rc.search_distance,
+                &mut rc.approach_speed_max,
+                &mut rc.free_stiffness,
+                &mut rc.lift_timeout,
+            ]
+            .into_iter()
+            .zip(knobs)
+            {
+                if !v.is_nan() {
+                    *slot = v;
+                }
             }
-        }
-        let mode = match playback {
-            Some(stiffness) => ReplayMode::Playback { stiffness },
-            None => ReplayMode::Program(rc),
-        };
-        let motor = MotorParams::default();
-        let setup = ReplaySetup {
-            feedback_ratio: ratio,
-            rotor_inertia: vec![motor.rotor_inertia; 2],
-            limits: SafetyLimits::unlimited(),
-            start_guess: None,
-        };
-        let result = (|| -> segreplay::Result<Trace> {
-            program.validate()?;
-            let config = PlantConfig {
-                motors: vec![motor; 2],
-                environment: Environment { surfaces },
-                ..PlantConfig::new(2)
+            let mode = match playback {
+                Some(stiffness) => ReplayMode::Playback { stiffness },
+                None => ReplayMode::Program(rc),
             };
-            let mut plant = Plant::new(arm.clone(), config)?;
-            let q0 = start_pose(&arm, &program, None)?;
-            plant.reset(&q0, &JointVector::zeros())?;
-            replay(&mut plant, &arm, &program, &setup, mode)
-        })();
-        let _ = result;
-        Ok(())
-    });
+            let motor = MotorParams::default();
+            let setup = ReplaySetup {
+                feedback_ratio: ratio,
+                rotor_inertia: vec![motor.rotor_inertia; 2],
+                limits: SafetyLimits::unlimited(),
+                start_guess: None,
+            };
+            let result = (|| -> segreplay::Result<Trace> {
+                program.validate()?;
+                let config = PlantConfig {
+                    motors: vec![motor; 2],
+                    environment: Environment { surfaces },
+                    ..PlantConfig::new(2)
+                };
+                let mut plant = Plant::new(arm.clone(), config)?;
+                let q0 = start_pose(&arm, &program, None)?;
+                plant.reset(&q0, &JointVector::zeros())?;
+                replay(&mut plant, &arm, &program, &setup, mode)
+            })();
+            let _ = result;
+            Ok(())
+        },
+    );
 }
 
 #[test]
@@ -443,6 +453,7 @@ fn simulated_teacher() {
         prop_oneof![Just(1.0 / 3.0), hostile()],
     );
     fuzz::fuzz(
+        file!(),
         "teacher",
         4,
         0.005,

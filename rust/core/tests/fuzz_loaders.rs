@@ -30,7 +30,7 @@ fn delimiter() -> impl Strategy<Value = Option<Delimiter>> {
 #[test]
 fn csv_bytes() {
     let s = (prop::collection::vec(any::<u8>(), 0..400), delimiter());
-    fuzz::fuzz("csv bytes", 1000, 1.0, s, |(bytes, d)| check(&bytes, d));
+    fuzz::fuzz(file!(), "csv bytes", 1000, 1.0, s, |(bytes, d)| check(&bytes, d));
 }
 
 #[test]
@@ -65,14 +65,21 @@ fn csv_tables() {
         any::<bool>(),
         delimiter(),
     );
-    fuzz::fuzz("csv tables", 1000, 1.0, s, |(header, rows, sep, end, bom, d)| {
-        let mut text = String::from(if bom { "\u{feff}" } else { "" });
-        text += &header.join(sep);
-        for r in &rows {
-            text += "\n";
-            text += &r.join(sep);
-        }
-        text += end;
-        check(text.as_bytes(), d)
-    });
+    fuzz::fuzz(
+        file!(),
+        "csv tables",
+        1000,
+        1.0,
+        s,
+        |(header, rows, sep, end, bom, d)| {
+            let mut text = String::from(if bom { "\u{feff}" } else { "" });
+            text += &header.join(sep);
+            for r in &rows {
+                text += "\n";
+                text += &r.join(sep);
+            }
+            text += end;
+            check(text.as_bytes(), d)
+        },
+    );
 }

@@ -16,6 +16,6 @@ mod surface;
 pub use config::ReplayConfig;
 pub use frame::constraint_frame;
 pub use playback::{Playback, PLAYBACK_COMPLETE};
-pub use run::{horizon, replay, start_pose, ReplayMode, ReplaySetup};
+pub use run::{horizon, replay, start_pose, ReplayMode, ReplaySetup, MAX_REPLAY_TICKS};
 pub use supervisor::{ProgramReplay, COMPLETE, NO_CONTACT, NO_LIFT_OFF};
 pub use surface::SurfaceTracker;

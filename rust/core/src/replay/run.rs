@@ -64,13 +64,41 @@ pub fn start_pose(arm: &ArmModel, program: &TaskProgram, guess: Option<JointVect
     })
 }
 
+/// The longest replay [`replay`] runs, ticks (one hour at 1 kHz): its trace
+/// is allocated up front.
+pub const MAX_REPLAY_TICKS: f64 = 3.6e6;
+
 /// How many ticks of `dt` a replay of `program` may need.
 pub fn horizon(program: &TaskProgram, cfg: &ReplayConfig, dt: f64) -> usize {
+    horizon_ticks(program, cfg, dt).clamp(0.0, MAX_REPLAY_TICKS) as usize
+}
+
+fn horizon_ticks(program: &TaskProgram, cfg: &ReplayConfig, dt: f64) -> f64 {
     let segs = &program.segments;
     let duration = segs[segs.len() - 1].t_end - segs[0].t_start;
     let contacts = program.contact_segments().count() as f64;
     let per_contact = cfg.search_distance / cfg.approach_speed_min + cfg.lift_timeout + 2.0 * cfg.blend_time;
-    ((duration + contacts * per_contact + 2.0) / dt).ceil() as usize
+    ((duration + contacts * per_contact + 2.0) / dt).ceil()
+}
+
+/// [`horizon`], or an error when it exceeds [`MAX_REPLAY_TICKS`] (a search
+/// distance, slow approach or lift timeout that would take hours).
+fn checked_horizon(program: &TaskProgram, cfg: &ReplayConfig, dt: f64) -> Result<usize> {
+    let ticks = horizon_ticks(program, cfg, dt);
+    if ticks.is_finite() && ticks <= MAX_REPLAY_TICKS {
+        Ok(ticks.max(0.0) as usize)
+    } else {
+        Err(CoreError::data(
+            "horizon",
+            None,
+            format!(
+                "the replay could take {:.3e} s, more than {:.0} s (search_distance / approach_speed_min, \
+                 lift_timeout and blend_time per contact)",
+                ticks * dt,
+                MAX_REPLAY_TICKS * dt
+            ),
+        ))
+    }
 }
 
 /// Replays `program` on `driver` (already at the start pose, see
@@ -111,12 +139,15 @@ pub fn replay<D: Driver>(
     let dt = driver.period();
     let (mut supervisor, ticks): (Box<dyn Supervisor>, usize) = match mode {
         ReplayMode::Program(cfg) => {
-            let ticks = horizon(program, &cfg, dt);
-            (Box::new(ProgramReplay::try_new(program.clone(), cfg)?), ticks)
+            let supervisor = ProgramReplay::try_new(program.clone(), cfg)?;
+            (Box::new(supervisor), checked_horizon(program, &cfg, dt)?)
         }
         ReplayMode::Playback { stiffness } => {
-            let ticks = horizon(program, &ReplayConfig::default(), dt);
-            (Box::new(Playback::try_new(program, stiffness)?), ticks)
+            let supervisor = Playback::try_new(program, stiffness)?;
+            (
+                Box::new(supervisor),
+                checked_horizon(program, &ReplayConfig::default(), dt)?,
+            )
         }
     };
     let mut trace = Trace::with_capacity(n, ticks);

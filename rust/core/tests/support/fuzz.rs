@@ -30,9 +30,11 @@ pub fn cases(ci: u32, weight: f64) -> u32 {
 }
 
 /// Runs `test` on `cases(ci, weight)` inputs drawn from `strategy`, counts
-/// them, and fails (panics, for the test harness) on the first input whose
+/// them (`source` is the calling test's `file!()`, where proptest keeps the
+/// failures it found), and fails (panics, for the test harness) on the first input whose
 /// test fails or panics, after shrinking it.
 pub fn fuzz<S: Strategy>(
+    source: &'static str,
     name: &str,
     ci: u32,
     weight: f64,
@@ -43,6 +45,7 @@ pub fn fuzz<S: Strategy>(
         cases: cases(ci, weight),
         failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("proptest-regressions"))),
         max_shrink_iters: 4096,
+        source_file: Some(source),
         ..Config::default()
     };
     let count = AtomicU64::new(0);
