@@ -236,7 +236,9 @@ def test_simulate_demonstration(scenario: str, seed: Any, env: Any, noise: Any, 
     force_noise=st.sampled_from([0.05]) | reals,
     seed=ints,
     config=st.dictionaries(
-        st.sampled_from(["search_distance", "approach_speed", "nonsense"]), st.none() | reals, max_size=2
+        st.sampled_from(["search_distance", "approach_speed_min", "lift_timeout", "blend_time", "nonsense"]),
+        st.none() | reals,
+        max_size=2,
     ),
 )
 def test_replay(

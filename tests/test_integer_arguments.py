@@ -93,3 +93,7 @@ def test_sizes_too_large_for_memory_are_data_errors(small: dict[str, Any]) -> No
     with pytest.raises(sr.DataError, match="more than 100 times as many") as e:
         sr.preprocess(small["demo"], rate=1e12)
     assert e.value.field == "rate"
+    # A replay's trace is allocated up front: an hours-long horizon is refused.
+    with pytest.raises(sr.DataError, match=r"the replay could take .* s, more than 3600 s") as e:
+        sr.replay(small["program"], lift_timeout=1e300)
+    assert e.value.field == "horizon"
