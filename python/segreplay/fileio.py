@@ -111,7 +111,7 @@ def read_csv_table(path: Path) -> CsvTable:
     ``OSError`` when the file cannot be read.
     """
     data = path.read_bytes()
-    if not data.strip():
+    if not data or data.isspace():  # isspace stops at the first other byte; strip() copied the file
         raise DataError(f"{path}: empty file, expected a header {','.join(BASE_ROLES)}", str(path))
     if not data.endswith((b"\n", b"\r")):
         # A cut inside a number still parses: only the missing line end tells.
