@@ -60,7 +60,8 @@ def main() -> int:
             print(f"rust: exit {code} in {took:.0f} s")
         if not args.skip_python:
             report = Path(tmp) / "python.json"
-            cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
+            # No per-test timeout: a full-weight target runs for many minutes.
+            cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--timeout=0"]
             cmd += ["tests/test_fuzz_loaders.py", "tests/test_fuzz_api.py"]
             env = {"SEGREPLAY_FUZZ_EXAMPLES": str(args.examples), "SEGREPLAY_FUZZ_REPORT": str(report)}
             code, took = run(cmd, env)
