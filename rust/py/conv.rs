@@ -1,7 +1,10 @@
 //! All conversions between Python and the core: NumPy arrays in (checked
 //! for dtype and shape, made contiguous), NumPy arrays out, and the mapping
-//! of [`CoreError`] onto the `segreplay.errors` exception tree. (Programs and
-//! environments cross as the core's own objects: [`crate::format`].)
+//! of [`CoreError`] onto the `segreplay.errors` exception tree; integer
+//! arguments in [`ints`]. (Programs and environments cross as the core's own
+//! objects: [`crate::format`].)
+
+pub mod ints;
 
 use numpy::ndarray::{ArrayD, IxDyn};
 use std::mem::MaybeUninit;

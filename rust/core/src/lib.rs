@@ -14,6 +14,7 @@ pub mod datasets;
 pub mod error;
 pub mod estimation;
 pub mod format;
+pub mod io;
 pub mod linalg;
 pub mod model;
 pub mod program;
