@@ -161,7 +161,8 @@ def test_a_recording_cut_to_the_contact(seed: int) -> None:
     contact force (it is not removed as 'bias')."""
     bias = np.array([0.5, -0.3, 0.4])
     demo = ds.cut_to_contact(ds.add_free_space_force(ds.synthetic_contact_task(seed), bias=tuple(bias)), 0.2)
-    program, analysis = sr.segment(demo, return_analysis=True)
+    with pytest.warns(sr.SegreplayWarning, match="no free space"):
+        program, analysis = sr.segment(demo, return_analysis=True)
     assert program.analysis.bias_source == "none" and analysis.bias_source == "none"
     segs = program.contact_segments
     assert 1 <= len(segs) <= 2
@@ -220,7 +221,7 @@ def test_analyze_says_when_no_bias_was_measured(tmp_path: Path) -> None:
     cut.save(tmp_path / "cut.csv")
     full = ds.synthetic_contact_task(0, rate=500.0)
     full.save(tmp_path / "full.csv")
-    env = {**os.environ, "PYTHONWARNINGS": "ignore"}
+    env = dict(os.environ)
     for name, source, lines in (("cut", "none", 1), ("full", "free_space", 0)):
         cmd = [sys.executable, "-m", "segreplay", "-q", "analyze", str(tmp_path / f"{name}.csv")]
         r = subprocess.run(

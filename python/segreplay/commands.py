@@ -6,11 +6,10 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import sys
 from pathlib import Path
 from typing import Any
 
-from .cli_options import add_input_arguments, free_space_setting, load_input, output_path
+from .cli_options import add_input_arguments, free_space_setting, layout_note, load_input, output_path
 from .demonstration import Demonstration
 from .errors import DataError
 from .estimation import estimate_impedance
@@ -126,16 +125,11 @@ def _analyze(args: argparse.Namespace) -> int:
             write_figures(Path(args.plot), demo, program)
     kinds = [s.kind for s in program.segments]
     done = [f"{report.n_out} samples at {report.rate:.0f} Hz"]
+    if (note := layout_note(demo)) is not None:
+        done.append(note)
     if report.resampled:
         done.append(f"resampled from {report.rate_in:.0f} Hz")
     done.append(f"free-space force: {program.analysis.bias_source}")
-    if program.analysis.bias_source == "none" and settings.get("free_space") != "none":
-        # One line on stderr: the analysis found no free space to measure a bias in.
-        print(
-            "warning: no free space to measure the force's bias in (the recording starts in contact "
-            "or never leaves it): none removed",
-            file=sys.stderr,
-        )
     print(f"{args.output}: {len(kinds)} segments ({kinds.count('contact')} contact); " + "; ".join(done))
     if scores is not None:
         print(_table({"segmentation": scores}))

@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .errors import DataError
+from .validate import SEED_MAX, integer, real
 
 if TYPE_CHECKING:
     from .demonstration import Demonstration
@@ -45,6 +46,9 @@ DEFAULT_SKEW: float = 0.02 * DEFAULT_PRINCIPAL_STIFFNESS[0]
 DEFAULT_BIAS_STD: float = 3.0
 #: Random-phase sinusoids summed per motion axis.
 N_COMPONENTS: int = 48
+#: Most samples a synthetic recording may have (2.8 h at 1 kHz); the Rust
+#: contact task has the same bound (``segreplay::datasets::task_validate``).
+MAX_SAMPLES: int = 10**7
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,6 +212,10 @@ def synthetic_impedance(
     """
     duration = _positive(duration, "duration")
     rate = _positive(rate, "rate")
+    if not duration * rate <= MAX_SAMPLES:
+        raise DataError(
+            f"duration: {duration} s at {rate} Hz is more than {MAX_SAMPLES:.0e} samples", "duration"
+        )
     n = round(duration * rate)
     if n < 2:
         raise DataError(f"duration: {duration} s at {rate} Hz gives {n} samples, need at least 2", "duration")
@@ -222,7 +230,7 @@ def synthetic_impedance(
     position_noise = _nonnegative(position_noise, "position_noise")
     off = _vector(offset, "offset")
 
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(integer(seed, "seed", lo=0))
     rotation = _random_rotation(rng)
     s = rng.standard_normal(3)
     s *= DEFAULT_SKEW / np.linalg.norm(s)
@@ -390,7 +398,7 @@ def contact_surfaces(scenario: str = "table", tilt_deg: float = 10.0) -> list[di
     if scenario == "table":
         return [_plane((0.45, 0.0, 0.12), (0.0, 0.0, 1.0))]
     if scenario == "tilted":
-        r = np.radians(tilt_deg)
+        r = np.radians(real(tilt_deg, "tilt_deg"))
         return [_plane((0.45, 0.0, 0.12), (-np.sin(r), 0.0, np.cos(r)))]
     if scenario == "wall":
         return [_plane((0.6, 0.0, 0.3), (-1.0, 0.0, 0.0))]
@@ -484,18 +492,18 @@ def synthetic_contact_task(
         params["damping"],
         params["friction"],
         _positive(rate, "rate"),
-        int(seed),
+        integer(seed, "seed", lo=0, hi=SEED_MAX),
         _nonnegative(force_noise, "force_noise"),
         _nonnegative(position_noise, "position_noise"),
         tuple(bias.tolist()),
         (float(force_range[0]), float(force_range[1])),
-        int(strokes),
+        integer(strokes, "strokes", lo=0),
         _positive(stroke_length, "stroke_length"),
         _positive(stroke_time, "stroke_time"),
         None if lateral_amplitude is None else _nonnegative(lateral_amplitude, "lateral_amplitude"),
         _positive(stick_velocity, "stick_velocity"),
         _positive(approach_height, "approach_height"),
-        int(contacts),
+        integer(contacts, "contacts", lo=0),
         bool(scenario == "table_to_edge" if slide_into_second is None else slide_into_second),
     )
     truth = {

@@ -12,6 +12,7 @@ import hashlib
 import json
 import os
 import sys
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,9 +23,10 @@ from numpy.typing import NDArray
 
 from . import _core
 from .demonstration import check_rows, check_time
-from .errors import DataError
+from .errors import DataError, SegreplayWarning
 from .linalg import as_float64
 from .program import Array, TaskProgram
+from .validate import integer
 
 __all__ = ["SegmentationAnalysis", "default_settings", "load_settings", "segment"]
 
@@ -277,6 +279,8 @@ def segment(
         if args[name] is not None:
             given[name] = float(args[name])
     imp = {n: args[n] for n in _IMPEDANCE if args[n] is not None}
+    if derivative_order is not None:
+        imp["derivative_order"] = integer(derivative_order, "derivative_order", lo=0)
     if imp:
         given["impedance"] = _merge(dict(given.get("impedance") or {}), imp)
     if force_bias is not None:
@@ -288,6 +292,13 @@ def segment(
         raise DataError(f"settings: not JSON-able ({e})", "settings") from None
     core, a = _core.segment(t, p, f, text)
     program = TaskProgram._of(core)
+    if program.analysis.bias_source == "none" and given.get("free_space") != "none":
+        warnings.warn(
+            "no free space to measure the force's bias in (the recording starts in contact or never "
+            "leaves it): none removed",
+            SegreplayWarning,
+            stacklevel=2,
+        )
     if source is not None:
         program = program.with_source(_sha256(source), os.fspath(source))
     if not return_analysis:

@@ -3,9 +3,10 @@
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use segreplay::datasets::{contact_task, ContactTaskConfig, Plane};
+use segreplay::datasets::{try_contact_task, ContactTaskConfig, Plane};
 use segreplay::segmentation::{analyze, Analysis, AnalysisSettings};
 
+use crate::conv::ints::int_arg;
 use crate::conv::{check_shape, data_error, demo_arrays, f64_array, flatten, flatten33, to_numpy, IntoPyResult};
 use crate::format::PyProgram;
 
@@ -88,20 +89,23 @@ fn synthetic_contact_task<'py>(
     damping: Vec<f64>,
     friction: Vec<f64>,
     rate: f64,
-    seed: u64,
+    seed: &Bound<'py, PyAny>,
     force_noise: f64,
     position_noise: f64,
     force_bias: [f64; 3],
     force_range: [f64; 2],
-    strokes: usize,
+    strokes: &Bound<'py, PyAny>,
     stroke_length: f64,
     stroke_time: f64,
     lateral_amplitude: Option<f64>,
     stick_velocity: f64,
     approach_height: f64,
-    contacts: usize,
+    contacts: &Bound<'py, PyAny>,
     slide_into_second: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let seed: u64 = int_arg(py, seed, "seed")?;
+    let strokes: usize = int_arg(py, strokes, "strokes")?;
+    let contacts: usize = int_arg(py, contacts, "contacts")?;
     let pts = f64_array(py, points, "points")?;
     check_shape(py, &pts, "points", &[None, Some(3)], "(S,3)")?;
     let ns = pts.shape[0];
@@ -141,7 +145,7 @@ fn synthetic_contact_task<'py>(
         contacts,
         slide_into_second,
     };
-    let demo = py.detach(|| contact_task(&cfg));
+    let demo = py.detach(|| try_contact_task(&cfg)).py(py)?;
     let n = demo.t.len();
     let out = PyDict::new(py);
     out.set_item("t", to_numpy(py, demo.t, &[n])?)?;
