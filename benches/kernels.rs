@@ -4,24 +4,13 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use segreplay::estimation::rolling_wls::{rolling_wls, rolling_wls_theta_kernel, Kernel, WlsConfig};
+use segreplay::rng::Rng;
 use std::hint::black_box;
-
-/// SplitMix64 in `[-1, 1)`: seeded, dependency-free bench data.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
 
 fn bench_svd3(c: &mut Criterion) {
     let n = 300_000;
-    let mut rng = Rng(1);
-    let a: Vec<f64> = (0..9 * n).map(|_| rng.next()).collect();
+    let mut rng = Rng::new(1);
+    let a: Vec<f64> = (0..9 * n).map(|_| rng.symmetric()).collect();
     let (mut u, mut s, mut vt) = (vec![0.0; 9 * n], vec![0.0; 3 * n], vec![0.0; 9 * n]);
     let mut g = c.benchmark_group("svd3");
     g.throughput(Throughput::Elements(n as u64));
@@ -35,12 +24,12 @@ fn bench_svd3(c: &mut Criterion) {
 /// `f = K (p − p̄) + noise` (m = 3), uniform weights, W = 100.
 fn bench_rolling_wls(c: &mut Criterion) {
     let (n, k, m, window, dt) = (60_000, 10, 3, 100, 1e-3);
-    let mut rng = Rng(2);
+    let mut rng = Rng::new(2);
     let mut p = vec![[0.0; 3]; n];
     for (i, pi) in p.iter_mut().enumerate() {
         let t = i as f64 * dt;
         *pi = [0.3 + 0.05 * t.sin(), 0.0, 0.2 + 1e-3 * (7.0 * t).sin()];
-        pi.iter_mut().for_each(|x| *x += 1e-6 * rng.next());
+        pi.iter_mut().for_each(|x| *x += 1e-6 * rng.symmetric());
     }
     let grad = |x: &[[f64; 3]]| -> Vec<[f64; 3]> {
         (0..n)
@@ -57,7 +46,7 @@ fn bench_rolling_wls(c: &mut Criterion) {
     for i in 0..n {
         phi.push(1.0);
         phi.extend(p[i].iter().chain(&v[i]).chain(&acc[i]));
-        f.extend([0.0, 0.0, 2e4 * (p[i][2] - 0.2)].map(|x| x + 0.05 * rng.next()));
+        f.extend([0.0, 0.0, 2e4 * (p[i][2] - 0.2)].map(|x| x + 0.05 * rng.symmetric()));
     }
     let mut theta = vec![0.0; n * k * m];
     let mut g = c.benchmark_group("rolling_wls");

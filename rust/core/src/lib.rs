@@ -18,6 +18,7 @@ pub mod linalg;
 pub mod model;
 pub mod program;
 pub mod replay;
+pub mod rng;
 pub mod rollout;
 pub mod sim;
 mod uninit;

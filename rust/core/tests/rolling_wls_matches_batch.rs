@@ -8,19 +8,8 @@ use proptest::test_runner::FileFailurePersistence;
 use segreplay::estimation::rolling_wls::{
     rolling_wls, rolling_wls_kernel, rolling_wls_theta_kernel, rolling_wls_with, Kernel, WlsConfig, WlsDiagnostics,
 };
+use segreplay::rng::Rng;
 use segreplay::CoreError;
-
-/// SplitMix64: a seeded uniform generator in `[-1, 1)`.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
 
 struct Data {
     phi: Vec<f64>,
@@ -33,8 +22,8 @@ struct Data {
 
 /// Column 0 is the intercept `kappa` (unless 0); the others random around `offset`.
 fn data(seed: u64, n: usize, k: usize, m: usize, kappa: f64, offset: f64) -> Data {
-    let mut r = Rng(seed);
-    let theta: Vec<f64> = (0..k * m).map(|_| r.next() * 3.0).collect();
+    let mut r = Rng::new(seed);
+    let theta: Vec<f64> = (0..k * m).map(|_| r.symmetric() * 3.0).collect();
     let mut phi = vec![0.0; n * k];
     let mut y = vec![0.0; n * m];
     for i in 0..n {
@@ -42,15 +31,15 @@ fn data(seed: u64, n: usize, k: usize, m: usize, kappa: f64, offset: f64) -> Dat
             phi[i * k + c] = if c == 0 && kappa != 0.0 {
                 kappa
             } else {
-                offset + r.next()
+                offset + r.symmetric()
             };
         }
         for j in 0..m {
             let fit: f64 = (0..k).map(|c| phi[i * k + c] * theta[c * m + j]).sum();
-            y[i * m + j] = fit + 0.1 * r.next();
+            y[i * m + j] = fit + 0.1 * r.symmetric();
         }
     }
-    let w = (0..n).map(|_| 1.05 + r.next()).collect();
+    let w = (0..n).map(|_| 1.05 + r.symmetric()).collect();
     Data { phi, y, w, n, k, m }
 }
 

@@ -5,33 +5,22 @@
 
 use nalgebra::DMatrix;
 use segreplay::estimation::rolling_wls::{rolling_wls, WlsDiagnostics};
-
-/// SplitMix64: a seeded uniform generator in `[-1, 1)`.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
+use segreplay::rng::Rng;
 
 const K_TRUE: [[f64; 3]; 3] = [[2.0e4, 1.5e3, -4.0e2], [8.0e2, 1.2e4, 3.0e2], [-5.0e2, 2.0e2, 3.0e4]];
 const C_TRUE: [f64; 3] = [1.5, -2.0, 7.0];
 
 /// φ = [1, p], f = c + K p + noise: (phi, f) row-major, k = 4, m = 3.
 fn contact(n: usize, offset: [f64; 3], excursion: f64, noise: f64, seed: u64) -> (Vec<f64>, Vec<f64>) {
-    let mut r = Rng(seed);
+    let mut r = Rng::new(seed);
     let (mut phi, mut f) = (Vec::with_capacity(4 * n), Vec::with_capacity(3 * n));
     for i in 0..n {
         let slow = (i as f64 * 1e-3).sin();
-        let p: [f64; 3] = std::array::from_fn(|a| offset[a] + excursion * (r.next() + 0.3 * slow));
+        let p: [f64; 3] = std::array::from_fn(|a| offset[a] + excursion * (r.symmetric() + 0.3 * slow));
         phi.push(1.0);
         phi.extend(p);
         for a in 0..3 {
-            f.push(C_TRUE[a] + (0..3).map(|b| K_TRUE[a][b] * p[b]).sum::<f64>() + noise * r.next());
+            f.push(C_TRUE[a] + (0..3).map(|b| K_TRUE[a][b] * p[b]).sum::<f64>() + noise * r.symmetric());
         }
     }
     (phi, f)

@@ -5,30 +5,22 @@
 use nalgebra::Matrix3;
 use proptest::prelude::*;
 use segreplay::linalg::{svd3, svd3_batch, Svd3};
+use segreplay::rng::Rng;
 
 const TOL: f64 = 1e-12;
 
-/// Splitmix64: a tiny seeded generator so the cases are reproducible.
-struct Rng(u64);
-impl Rng {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    fn matrix(&mut self) -> Matrix3<f64> {
-        Matrix3::from_fn(|_, _| self.next_f64())
-    }
-    fn rotation(&mut self) -> Matrix3<f64> {
-        let q = self.matrix().qr().q();
-        if q.determinant() < 0.0 {
-            -q
-        } else {
-            q
-        }
+/// A random matrix with entries uniform in `[-1, 1)`.
+fn matrix(rng: &mut Rng) -> Matrix3<f64> {
+    Matrix3::from_fn(|_, _| rng.symmetric())
+}
+
+/// A random proper rotation (QR of a random matrix, sign fixed).
+fn rotation(rng: &mut Rng) -> Matrix3<f64> {
+    let q = matrix(rng).qr().q();
+    if q.determinant() < 0.0 {
+        -q
+    } else {
+        q
     }
 }
 
@@ -85,7 +77,7 @@ fn check(a: &Matrix3<f64>, d: &Svd3) {
 }
 
 fn with_singular_values(rng: &mut Rng, s: [f64; 3]) -> Matrix3<f64> {
-    rng.rotation() * Matrix3::from_diagonal(&nalgebra::Vector3::from(s)) * rng.rotation().transpose()
+    rotation(rng) * Matrix3::from_diagonal(&nalgebra::Vector3::from(s)) * rotation(rng).transpose()
 }
 
 /// Checks every case through both paths: one matrix at a time (scalar) and
@@ -111,25 +103,25 @@ fn check_all(cases: &[(Matrix3<f64>, Option<[f64; 3]>)]) {
 
 #[test]
 fn random_matrices() {
-    let mut rng = Rng(1);
-    let cases: Vec<_> = (0..20_003).map(|_| (rng.matrix(), None)).collect();
+    let mut rng = Rng::new(1);
+    let cases: Vec<_> = (0..20_003).map(|_| (matrix(&mut rng), None)).collect();
     check_all(&cases);
 }
 
 #[test]
 fn rank_deficient_matrices() {
-    let mut rng = Rng(2);
+    let mut rng = Rng::new(2);
     let mut cases = vec![(Matrix3::zeros(), Some([0.0; 3]))];
     for _ in 0..5_000 {
         for s in [[1.0, 0.0, 0.0], [2.0, 0.5, 0.0], [1.0, 1e-9, 0.0], [3.0, 3.0, 0.0]] {
             cases.push((with_singular_values(&mut rng, s), Some(s)));
         }
         // Exactly rank one: an outer product.
-        let x = rng.matrix().column(0).into_owned();
-        let y = rng.matrix().column(1).into_owned();
+        let x = matrix(&mut rng).column(0).into_owned();
+        let y = matrix(&mut rng).column(1).into_owned();
         cases.push((x * y.transpose(), None));
         // A zero column or row.
-        let mut z = rng.matrix();
+        let mut z = matrix(&mut rng);
         z.set_column(1, &nalgebra::Vector3::zeros());
         cases.push((z, None));
     }
@@ -138,7 +130,7 @@ fn rank_deficient_matrices() {
 
 #[test]
 fn repeated_singular_values_and_diagonals() {
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let mut cases = vec![
         (Matrix3::identity(), Some([1.0; 3])),
         (-Matrix3::identity(), Some([1.0; 3])),
@@ -147,7 +139,7 @@ fn repeated_singular_values_and_diagonals() {
         for s in [[1.0, 1.0, 1.0], [2.0, 1.0, 1.0], [2.0, 2.0, 1.0], [1.0, 1.0, 1e-12]] {
             cases.push((with_singular_values(&mut rng, s), Some(s)));
         }
-        let d = nalgebra::Vector3::new(rng.next_f64(), rng.next_f64(), rng.next_f64());
+        let d = nalgebra::Vector3::new(rng.symmetric(), rng.symmetric(), rng.symmetric());
         let known = [d[0].abs(), d[1].abs(), d[2].abs()];
         cases.push((Matrix3::from_diagonal(&d), Some(known)));
     }
@@ -156,12 +148,12 @@ fn repeated_singular_values_and_diagonals() {
 
 #[test]
 fn negative_determinant_and_scaled_inputs() {
-    let mut rng = Rng(4);
+    let mut rng = Rng::new(4);
     let mut cases = Vec::new();
     for exp in (-200..=200).step_by(20) {
         let scale = 10f64.powi(exp);
         for _ in 0..500 {
-            let mut a = rng.matrix();
+            let mut a = matrix(&mut rng);
             if a.determinant() > 0.0 {
                 a = -a;
             }

@@ -14,9 +14,9 @@
 //! estimation and segmentation code; velocities by central differences of
 //! the analytic path.
 
-use super::rng::SplitMix64;
 use super::task_config::ContactTaskConfig;
 use super::wipe_path::{Phase, Plan, Slide};
+use crate::rng::Rng;
 use std::f64::consts::PI;
 
 /// The recording and its ground truth.
@@ -90,7 +90,7 @@ pub fn contact_task(cfg: &ContactTaskConfig) -> ContactTask {
     let slide = cfg.slide_into_second && s.len() >= 2;
     let pressed = if slide { &s[..1] } else { &s[..] };
     let k_eff: f64 = pressed.iter().map(|p| p.stiffness * dot(&d, &p.normal).powi(2)).sum();
-    let mut rng = SplitMix64::new(cfg.seed);
+    let mut rng = Rng::new(cfg.seed);
     let [lo, hi] = cfg.force_range;
     let span = hi - lo;
     let f_start = lo + 0.1 * span;

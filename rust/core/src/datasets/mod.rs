@@ -3,7 +3,6 @@
 //! `segreplay.datasets`).
 
 pub mod contact_task;
-pub mod rng;
 pub mod task_config;
 mod wipe_path;
 

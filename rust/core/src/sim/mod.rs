@@ -34,4 +34,4 @@ pub use environment::{Environment, Surface};
 pub use motor::{MotorParams, MotorState};
 pub use plant::Plant;
 pub use readings::PlantReadings;
-pub use sensors::{Noise, SensorConfig};
+pub use sensors::SensorConfig;

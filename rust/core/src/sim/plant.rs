@@ -18,9 +18,9 @@ use super::contact::{ContactForce, ContactState};
 use super::motor::{MotorParams, MotorState};
 use super::rapier_arm::RapierArm;
 use super::readings::PlantReadings;
-use super::sensors::Noise;
 use crate::error::{CoreError, Result};
 use crate::model::{ArmModel, JointVector, MAX_JOINTS};
+use crate::rng::Rng;
 use nalgebra::{DMatrix, Vector3};
 
 /// A simulated arm in its environment.
@@ -31,7 +31,7 @@ pub struct Plant {
     motors: [MotorParams; MAX_JOINTS],
     rotors: [MotorState; MAX_JOINTS],
     contacts: Vec<ContactState>,
-    noise: Noise,
+    noise: Rng,
     t: f64,
     tau_m: JointVector,
     readings: PlantReadings,
@@ -96,7 +96,7 @@ impl Plant {
         let mut rapier = RapierArm::new(&arm, h, config.solver_substeps)?;
         rapier.set_joint_terms(&armature, &damping, &friction);
         let contacts = vec![ContactState::default(); config.environment.surfaces.len()];
-        let noise = Noise::new(config.sensors.seed);
+        let noise = Rng::new(config.sensors.seed);
         let mut plant = Plant {
             arm,
             rapier,
@@ -137,7 +137,7 @@ impl Plant {
             };
         }
         self.contacts.iter_mut().for_each(ContactState::reset);
-        self.noise = Noise::new(self.config.sensors.seed);
+        self.noise = Rng::new(self.config.sensors.seed);
         self.t = 0.0;
         self.tau_m = JointVector::zeros();
         self.read();

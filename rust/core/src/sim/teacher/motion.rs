@@ -3,12 +3,12 @@
 //! and wobble, a sum of a few slow sinusoids with seeded amplitudes,
 //! frequencies and phases (the drift of a hand that is not a robot).
 
-use crate::sim::Noise;
+use crate::rng::Rng;
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
 
 /// A uniform sample in `[lo, hi)` from the seeded generator.
-pub(crate) fn uniform(rng: &mut Noise, lo: f64, hi: f64) -> f64 {
+pub(crate) fn uniform(rng: &mut Rng, lo: f64, hi: f64) -> f64 {
     lo + (hi - lo) * (1.0 - rng.uniform())
 }
 
@@ -57,7 +57,7 @@ pub(crate) struct Sines {
 impl Sines {
     /// Random amplitudes summing to `total` (so `|value| ≤ total`), frequencies
     /// uniform in `[f_lo, f_hi)` Hz, uniform phases.
-    pub(crate) fn draw(rng: &mut Noise, total: f64, f_lo: f64, f_hi: f64) -> Sines {
+    pub(crate) fn draw(rng: &mut Rng, total: f64, f_lo: f64, f_hi: f64) -> Sines {
         let weights = [uniform(rng, 0.2, 1.0), uniform(rng, 0.2, 1.0), uniform(rng, 0.2, 1.0)];
         let sum: f64 = weights.iter().sum();
         let mut s = Sines::default();
@@ -93,7 +93,7 @@ pub(crate) struct Wobble {
 
 impl Wobble {
     /// Amplitude up to `amplitude` m per axis, 0.3–1.8 Hz.
-    pub(crate) fn draw(rng: &mut Noise, amplitude: f64, end: f64) -> Wobble {
+    pub(crate) fn draw(rng: &mut Rng, amplitude: f64, end: f64) -> Wobble {
         let axes = [
             Sines::draw(rng, amplitude, 0.3, 1.8),
             Sines::draw(rng, amplitude, 0.3, 1.8),

@@ -8,7 +8,7 @@
 use super::hand::HandTarget;
 use super::layout::Layout;
 use super::motion::{blend, min_jerk, move_between, uniform, Sines, Wobble};
-use crate::sim::Noise;
+use crate::rng::Rng;
 use nalgebra::Vector3;
 
 /// How long the person takes to switch the normal direction from following
@@ -61,7 +61,7 @@ pub(crate) struct Plan {
 
 impl Plan {
     /// The plan for `layout` and the generator `rng`.
-    pub(crate) fn draw(layout: Layout, rng: &mut Noise, push_damping: f64) -> Plan {
+    pub(crate) fn draw(layout: Layout, rng: &mut Rng, push_damping: f64) -> Plan {
         let pace = uniform(rng, 0.85, 1.2);
         let fast = uniform(rng, 1.0, 1.4) / pace;
         let hover = uniform(rng, 0.012, 0.02);

@@ -17,7 +17,8 @@ use super::plan::Plan;
 use super::truth::{intervals, SurfaceTruth, Truth};
 use crate::error::Result;
 use crate::model::JointVector;
-use crate::sim::{Noise, Plant, PlantConfig, SensorConfig};
+use crate::rng::Rng;
+use crate::sim::{Plant, PlantConfig, SensorConfig};
 
 /// A simulated demonstration: the recorded arrays (row-major, one row per
 /// sample), the true forces behind them and the [`Truth`].
@@ -57,10 +58,10 @@ pub fn run_teacher(config: &TeacherConfig) -> Result<TeacherRun> {
     let (n, surfaces) = (arm.n(), &config.environment.surfaces);
     config.environment.validate()?;
     let layout = Layout::new(config.scenario, &arm, surfaces)?;
-    let mut seeds = Noise::new(config.seed);
+    let mut seeds = Rng::new(config.seed);
     let mut next_seed = || seeds.uniform().to_bits();
     let (plan_seed, sensor_seed, position_seed) = (next_seed(), next_seed(), next_seed());
-    let plan = Plan::draw(layout, &mut Noise::new(plan_seed), config.hand.push_damping);
+    let plan = Plan::draw(layout, &mut Rng::new(plan_seed), config.hand.push_damping);
     for (point, what) in plan
         .waypoints()
         .iter()
@@ -111,7 +112,7 @@ pub fn run_teacher(config: &TeacherConfig) -> Result<TeacherRun> {
             phases: plan.phases().to_vec(),
         },
     };
-    let mut position_noise = Noise::new(position_seed);
+    let mut position_noise = Rng::new(position_seed);
     let pressed = layout.count;
     for i in 0..samples {
         let t = i as f64 * dt;
