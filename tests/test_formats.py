@@ -17,7 +17,7 @@ import pytest
 
 from segreplay import _core, sim
 from segreplay.cli import main
-from segreplay.execution import default_environment
+from segreplay.replay_environment import default_environment
 from segreplay.teacher import SCENARIOS
 
 

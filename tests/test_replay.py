@@ -15,7 +15,9 @@ import pytest
 
 import segreplay as sr
 from segreplay import datasets
-from segreplay.execution import MODES, choose_arm, default_environment, demonstrated_environment
+from segreplay.arm_choice import choose_arm
+from segreplay.replay_environment import default_environment, demonstrated_environment
+from segreplay.trace import MODES
 
 
 def _table(dz: float = 0.0, k: float = 2e4, tilt_deg: float = 0.0) -> dict[str, Any]:

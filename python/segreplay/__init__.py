@@ -21,12 +21,14 @@ from .estimation import (
     rolling_wls,
     rolling_wls_diagnostics,
 )
-from .execution import ReplayTrace, evaluate, replay
+from .execution import replay
 from .linalg import svd3
+from .metrics import evaluate
 from .preprocess import Preprocessing, preprocess
 from .program import TaskProgram
 from .segmentation import SegmentationAnalysis, segment
 from .teacher import TeacherRun, simulate_demonstration, simulate_teacher
+from .trace import ReplayTrace
 
 __version__: str = _core.__version__
 

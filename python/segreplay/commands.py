@@ -13,13 +13,16 @@ from .cli_options import add_input_arguments, load_input, output_path
 from .demonstration import Demonstration
 from .errors import DataError
 from .estimation import estimate_impedance
-from .execution import DEFAULT_DAMPING, DEFAULT_FRICTION, DEFAULT_STIFFNESS, ReplayTrace, evaluate, replay
+from .execution import replay
 from .figures import plot_demonstration, plot_replay, plot_stiffness, plot_timeline, spans_of
+from .metrics import evaluate
 from .program import TaskProgram
 from .progress import stage
+from .replay_environment import DEFAULT_DAMPING, DEFAULT_FRICTION, DEFAULT_STIFFNESS
 from .scoring import segmentation_scores
 from .segmentation import segment
 from .sim import DEFAULTS, Environment
+from .trace import ReplayTrace
 
 __all__ = ["register_analyze", "register_demo", "register_replay", "write_figures", "write_json"]
 

@@ -8,7 +8,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from .errors import DataError
 
-__all__ = ["as_float64", "svd3"]
+__all__ = ["as_float64", "svd3", "unit"]
 
 
 def as_float64(x: ArrayLike, field: str) -> NDArray[np.float64]:
@@ -70,3 +70,9 @@ def svd3(a: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArra
     True
     """
     return _core.svd3(as_float64(a, "a"))
+
+
+def unit(v: ArrayLike) -> NDArray[np.float64]:
+    """``v / ‖v‖`` as float64 (the caller makes sure that ``v`` is not zero)."""
+    a = np.asarray(v, dtype=np.float64)
+    return a / np.linalg.norm(a)

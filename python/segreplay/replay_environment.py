@@ -1,0 +1,106 @@
+"""The environment a replay runs in: the ``env`` argument of
+:func:`segreplay.replay` and :func:`segreplay.evaluate` resolved into a
+validated :class:`segreplay.sim.Environment`, and, when none is given, the
+environment the program was demonstrated in as far as the program knows it.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import DataError
+from .linalg import unit
+from .program import TaskProgram
+from .sim import DEFAULTS, Environment
+
+__all__ = [
+    "DEFAULT_DAMPING",
+    "DEFAULT_FRICTION",
+    "DEFAULT_STIFFNESS",
+    "default_environment",
+    "demonstrated_environment",
+    "resolve_environment",
+]
+
+#: Contact parameters a program does not estimate, for :func:`demonstrated_environment`
+#: (the default table's, from the core).
+DEFAULT_DAMPING: float = DEFAULTS["table"]["damping"]
+DEFAULT_FRICTION: float = DEFAULTS["table"]["friction"]
+DEFAULT_STIFFNESS: float = DEFAULTS["table"]["stiffness"]
+
+
+def default_environment() -> dict[str, Any]:
+    """The default table in DESIGN.md's environment JSON form (the plane z = 0
+    with the default contact parameters, :data:`segreplay.sim.DEFAULTS`)."""
+    return Environment().to_dict()
+
+
+def demonstrated_environment(program: TaskProgram) -> dict[str, Any]:
+    """The environment the program was demonstrated in, as far as it knows it.
+
+    One plane per constrained direction of each contact segment, through the
+    tool's position at the segment's force onset, with the estimated stiffness
+    along that direction (``DEFAULT_STIFFNESS`` when the constraint was not
+    identified). Damping and friction are not estimated: ``DEFAULT_DAMPING``
+    and ``DEFAULT_FRICTION``. Planes within 5° and 5 mm of one already found
+    are the same surface.
+    """
+    planes: list[dict[str, Any]] = []
+    for s in program.contact_segments:
+        assert s.constrained_directions is not None and s.direction_stiffness is not None
+        point = s.path.p[0]
+        for d, k in zip(s.constrained_directions, s.direction_stiffness, strict=True):
+            n = unit(d)
+            same = [
+                q
+                for q in planes
+                if float(np.asarray(q["normal"]) @ n) > np.cos(np.radians(5.0))
+                and abs(float((point - np.asarray(q["point"])) @ n)) < 5e-3
+            ]
+            if same:
+                continue
+            stiffness = float(k) if s.identified and k > 0 else DEFAULT_STIFFNESS
+            planes.append(
+                {
+                    "shape": "plane",
+                    "point": [float(x) for x in point],
+                    "normal": [float(x) for x in n],
+                    "stiffness": stiffness,
+                    "damping": DEFAULT_DAMPING,
+                    "friction": DEFAULT_FRICTION,
+                }
+            )
+    return Environment.from_dict({"surfaces": planes}).to_dict() if planes else default_environment()
+
+
+def resolve_environment(env: Any, program: TaskProgram | None = None) -> Environment:
+    """``env`` parsed and validated by the core: ``None`` (the program's
+    demonstrated environment, or the default table without a program), an
+    ``Environment``, a dict in DESIGN.md's JSON form, or the path of such a
+    JSON file.
+
+    Raises
+    ------
+    DataError
+        An unreadable file, a malformed environment, or another type.
+    """
+    if env is None:
+        return Environment.from_dict(
+            demonstrated_environment(program) if program is not None else default_environment()
+        )
+    if isinstance(env, Environment):
+        return env
+    if isinstance(env, (str, os.PathLike)):
+        try:
+            text = Path(env).read_text(encoding="utf-8")
+        except OSError as e:
+            raise DataError(f"env: cannot read {os.fspath(env)!r}: {e.strerror}", "env") from None
+        return Environment.from_json(text)
+    if isinstance(env, Mapping):
+        return Environment.from_dict(dict(env))
+    raise DataError(f"env: expected a dict, a JSON path or an Environment, got {type(env).__name__}", "env")
