@@ -14,9 +14,7 @@ pub mod errors;
 pub mod trace_dict;
 
 pub use arm_name::arm_model;
-pub use arrays_in::{
-    check_shape, demo_arrays, f64_array, fixed, matrix, opt_f64_array, shape_str, ArrayData, F64Array,
-};
+pub use arrays_in::{check_shape, demo_arrays, f64_array, fixed, matrix, opt_f64_array, shape_str};
 pub use arrays_out::{flatten, flatten33, numpy_uninit, to_numpy, uninit_values};
 pub use errors::{core_err, data_error, IntoPyResult};
 pub use trace_dict::trace_dict;

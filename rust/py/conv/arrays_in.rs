@@ -2,7 +2,7 @@
 //! `DataError` naming the field and what was received), borrowed when
 //! C-contiguous and copied in logical order otherwise.
 
-use numpy::{PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use super::errors::data_error;
