@@ -5,7 +5,7 @@
 //! arrays out ([`arrays_out`]), a closed-loop run's trace as a dict of
 //! arrays ([`trace_dict`]) and an arm named by a string ([`arm_name`]).
 //! (Programs and environments cross as the core's own objects:
-//! [`crate::format`].) The binding files import everything from here.
+//! [`crate::file_formats`].) The binding files import everything from here.
 
 pub mod arm_name;
 pub mod arrays_in;

@@ -9,7 +9,7 @@
 mod conv;
 mod defaults;
 mod estimation;
-mod format;
+mod file_formats;
 mod linalg;
 mod program;
 mod replay;
@@ -28,7 +28,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     replay::register(m)?;
     teacher::register(m)?;
     sim::register(m)?;
-    format::register(m)?;
+    file_formats::register(m)?;
     defaults::register(m)?;
     Ok(())
 }

@@ -8,7 +8,7 @@ use segreplay::estimation::impedance::{ImpedanceConfig, Model};
 use segreplay::program::{analyze, Analysis, SegmentConfig};
 
 use crate::conv::{check_shape, data_error, demo_arrays, f64_array, flatten, flatten33, to_numpy, IntoPyResult};
-use crate::format::PyProgram;
+use crate::file_formats::PyProgram;
 
 fn analysis_dict<'py>(py: Python<'py>, a: Analysis, n: usize) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);

@@ -11,7 +11,7 @@ use segreplay::rollout::RunEnd;
 use segreplay::sim::{MotorParams, Plant, PlantConfig, SensorConfig};
 
 use crate::conv::{arm_model, data_error, to_numpy, IntoPyResult};
-use crate::format::{PyEnvironment, PyProgram};
+use crate::file_formats::{PyEnvironment, PyProgram};
 
 fn config_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<ReplayConfig> {
     let mut c = ReplayConfig::default();

@@ -14,7 +14,7 @@ use segreplay::sim::{MotorParams, Plant, PlantConfig, SensorConfig};
 use segreplay::{CoreError, Result};
 
 use crate::conv::{arm_model, check_shape, f64_array, fixed, matrix, opt_f64_array, trace_dict, IntoPyResult};
-use crate::format::PyEnvironment;
+use crate::file_formats::PyEnvironment;
 
 /// Everything but the arrays, checked and ready to build from.
 struct Spec {

@@ -9,7 +9,7 @@
 //! 3. `τ_m = B B₀⁻¹ u + (I − B B₀⁻¹) τ_j` ([`TorqueFeedback`]);
 //! 4. `τ_m` is saturated per joint ([`Safety::saturate`]).
 
-use super::impedance::{CartesianImpedance, ImpedanceOutput};
+use super::cartesian_impedance::{CartesianImpedance, ImpedanceOutput};
 use super::safety::{Safety, Saturation, StopReason};
 use super::torque_feedback::TorqueFeedback;
 use super::{ArmState, Setpoint};

@@ -9,17 +9,17 @@
 //! impedance force `F = K_d (x_d − x) + …` with `x_d` below the surface
 //! presses into it.
 
+mod cartesian_impedance;
 mod controller;
 mod gains;
 mod hysteresis;
-mod impedance;
 mod safety;
 mod torque_feedback;
 
+pub use cartesian_impedance::{CartesianImpedance, ImpedanceOutput};
 pub use controller::{ArmController, ControlOutput, DEFAULT_STOP_DAMPING};
 pub use gains::ImpedanceGains;
 pub use hysteresis::{ContactMode, Hysteresis};
-pub use impedance::{CartesianImpedance, ImpedanceOutput};
 pub use safety::{Safety, SafetyLimits, Saturation, StopReason};
 pub use torque_feedback::TorqueFeedback;
 

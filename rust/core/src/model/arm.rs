@@ -2,8 +2,8 @@
 //! axis, the offset from the parent joint, and the mass properties; the tool
 //! tip; the base pose; gravity. Validated once, at construction.
 
+use super::array3::{M3, V3};
 use super::body::RigidBody;
-use super::vec3::{M3, V3};
 use super::{JointVector, MAX_JOINTS};
 use crate::error::{CoreError, Result};
 use nalgebra::{Isometry3, Matrix3, Vector3};

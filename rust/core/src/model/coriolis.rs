@@ -9,8 +9,8 @@
 //! a sum of skew matrices). `C q̇` equals the RNEA [`ArmModel::coriolis`].
 
 use super::arm::ArmModel;
+use super::array3::{M3, V3};
 use super::kinematics::Kinematics;
-use super::vec3::{M3, V3};
 use super::{JointMatrix, JointVector, MAX_JOINTS};
 
 impl ArmModel {

@@ -5,8 +5,8 @@
 //! reference) and `I^c_j` the spatial inertia of links `j..n` together.
 
 use super::arm::ArmModel;
+use super::array3::{M3, V3};
 use super::kinematics::Kinematics;
-use super::vec3::{M3, V3};
 use super::JointMatrix;
 
 /// A spatial inertia about the reference point: mass `m`, first moment

@@ -4,8 +4,8 @@
 //! origin's height, for gravity along −z).
 
 use super::arm::ArmModel;
+use super::array3::V3;
 use super::kinematics::Kinematics;
-use super::vec3::V3;
 use super::JointVector;
 
 impl ArmModel {

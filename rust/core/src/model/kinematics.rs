@@ -3,7 +3,7 @@
 //! revolute joint is `zᵢ × (p − oᵢ)`), its time derivative and `J̇ q̇`.
 
 use super::arm::ArmModel;
-use super::vec3::{M3, V3};
+use super::array3::{M3, V3};
 use super::{JointVector, TipJacobian, MAX_JOINTS};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 

@@ -19,6 +19,7 @@
 //! in world coordinates, Siciliano § 7.5).
 
 mod arm;
+mod array3;
 mod body;
 mod coriolis;
 mod crba;
@@ -29,7 +30,6 @@ mod inverse_kinematics;
 mod kinematics;
 pub mod presets;
 mod rnea;
-mod vec3;
 
 pub use arm::{ArmModel, Link, GRAVITY};
 pub use body::RigidBody;

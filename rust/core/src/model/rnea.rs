@@ -7,8 +7,8 @@
 //! potential `V = −Σ mᵢ gᵀ cᵢ`.
 
 use super::arm::ArmModel;
+use super::array3::V3;
 use super::kinematics::Kinematics;
-use super::vec3::V3;
 use super::{JointVector, MAX_JOINTS};
 
 impl ArmModel {

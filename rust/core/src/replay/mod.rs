@@ -4,18 +4,18 @@
 //! the plain-playback baseline ([`Playback`]), both [`Supervisor`](crate::rollout::Supervisor)s
 //! of the closed loop, and [`replay`] which sets a run up.
 
-mod config;
+mod execute;
 mod frame;
 mod interp;
-mod plan;
 mod playback;
-mod run;
-mod supervisor;
-mod surface;
+mod program_replay;
+mod replay_config;
+mod segment_plan;
+mod surface_tracker;
 
-pub use config::ReplayConfig;
+pub use execute::{horizon, replay, start_pose, ReplayMode, ReplaySetup};
 pub use frame::constraint_frame;
 pub use playback::{Playback, PLAYBACK_COMPLETE};
-pub use run::{horizon, replay, start_pose, ReplayMode, ReplaySetup};
-pub use supervisor::{ProgramReplay, COMPLETE, NO_CONTACT, NO_LIFT_OFF};
-pub use surface::SurfaceTracker;
+pub use program_replay::{ProgramReplay, COMPLETE, NO_CONTACT, NO_LIFT_OFF};
+pub use replay_config::ReplayConfig;
+pub use surface_tracker::SurfaceTracker;

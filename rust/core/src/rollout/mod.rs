@@ -32,14 +32,14 @@
 //! ```
 
 mod array_setpoints;
+mod closed_loop;
 mod driver;
-mod run;
 mod sim_driver;
 mod supervisor;
 mod trace;
 
 pub use array_setpoints::{ArraySetpoints, SETPOINTS_EXHAUSTED};
+pub use closed_loop::run;
 pub use driver::{Driver, GroundTruth, Measurement};
-pub use run::run;
 pub use supervisor::{Command, Flow, Observation, Supervisor};
 pub use trace::{RunEnd, Trace};

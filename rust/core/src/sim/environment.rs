@@ -1,6 +1,6 @@
 //! What the tool can touch: compliant surfaces with a stiffness (N/m), a
 //! damping (N·s/m) and a Coulomb friction coefficient that the contact law
-//! ([`contact`](super::contact)) honours. The environment has no rapier
+//! ([`contact_law`](super::contact_law)) honours. The environment has no rapier
 //! colliders: its force is ours, applied at the tool tip.
 //!
 //! These types are also the environment file format (DESIGN.md:

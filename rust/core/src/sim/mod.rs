@@ -16,22 +16,22 @@
 //! Conventions are the model's and DESIGN.md's: SI units, base frame z up,
 //! the force sensor reads the force the tool exerts *on the environment*.
 
-pub mod config;
-pub mod contact;
-mod conv;
+pub mod contact_law;
 pub mod environment;
 pub mod environment_format;
 pub mod motor;
 pub mod plant;
+pub mod plant_config;
 mod rapier_arm;
+mod rapier_conv;
 pub mod readings;
 pub mod sensors;
 pub mod teacher;
 
-pub use config::PlantConfig;
-pub use contact::{ContactForce, ContactState};
+pub use contact_law::{ContactForce, ContactState};
 pub use environment::{Environment, Surface};
 pub use motor::{MotorParams, MotorState};
 pub use plant::Plant;
+pub use plant_config::PlantConfig;
 pub use readings::PlantReadings;
 pub use sensors::SensorConfig;

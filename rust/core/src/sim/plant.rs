@@ -1,6 +1,6 @@
 //! The simulated plant: rapier links (the private `rapier_arm` module),
 //! one motor and transmission per joint ([`motor`](super::motor)), the
-//! contact law against the [`Environment`](super::Environment) ([`contact`](super::contact)) and
+//! contact law against the [`Environment`](super::Environment) ([`contact_law`](super::contact_law)) and
 //! the sensors ([`sensors`](super::sensors)), stepped together at `dt`.
 //!
 //! One [`Plant::step`] of `dt` runs `link_substeps` rapier steps of
@@ -13,9 +13,9 @@
 //! `tests/sim_step_allocations.rs`); rapier's pipeline step makes about 20
 //! small allocations.
 
-use super::config::PlantConfig;
-use super::contact::{ContactForce, ContactState};
+use super::contact_law::{ContactForce, ContactState};
 use super::motor::{MotorParams, MotorState};
+use super::plant_config::PlantConfig;
 use super::rapier_arm::RapierArm;
 use super::readings::PlantReadings;
 use crate::error::{CoreError, Result};

@@ -24,7 +24,7 @@
 //! only it computes the links' mass properties from
 //! `additional_mass_properties` and processes rapier's user changes.
 
-use super::conv::{mat_to_rapier, pose_to_rapier, vec_from_rapier, vec_to_rapier};
+use super::rapier_conv::{mat_to_rapier, pose_to_rapier, vec_from_rapier, vec_to_rapier};
 use crate::error::{CoreError, Result};
 use crate::model::{ArmModel, JointVector, MAX_JOINTS};
 use nalgebra::Vector3;

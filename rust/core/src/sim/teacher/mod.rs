@@ -18,18 +18,18 @@
 //! assert_eq!(run.truth.contact_intervals.len(), 1);
 //! ```
 
-pub mod config;
+pub mod demonstrate;
 pub mod hand;
 mod layout;
 mod motion;
 pub mod plan;
-pub mod run;
 pub mod scenario;
+pub mod teacher_config;
 pub mod truth;
 
-pub use config::{DemoNoise, TeacherConfig};
+pub use demonstrate::{run_teacher, TeacherRun};
 pub use hand::Hand;
 pub use plan::Phase;
-pub use run::{run_teacher, TeacherRun};
 pub use scenario::{Scenario, TILT_DEG};
+pub use teacher_config::{DemoNoise, TeacherConfig};
 pub use truth::{SurfaceTruth, Truth};

@@ -11,9 +11,9 @@
 //! white noise of `position_std`, the force sensor (noise `force_std` and
 //! bias), the link encoders and the joint-torque sensors.
 
-use super::config::TeacherConfig;
 use super::layout::Layout;
 use super::plan::Plan;
+use super::teacher_config::TeacherConfig;
 use super::truth::{intervals, SurfaceTruth, Truth};
 use crate::error::Result;
 use crate::model::JointVector;

@@ -22,10 +22,10 @@
 //! The trace's mode label is `segment << 4 | phase` ([`Phase::code`]).
 //! Nothing here allocates per tick.
 
-use super::config::ReplayConfig;
 use super::interp::{min_jerk, path_at, scalar_at};
-use super::plan::{plan, SegmentPlan};
-use super::surface::SurfaceTracker;
+use super::replay_config::ReplayConfig;
+use super::segment_plan::{plan, SegmentPlan};
+use super::surface_tracker::SurfaceTracker;
 use crate::control::{ContactMode, Hysteresis, ImpedanceGains, Setpoint};
 use crate::error::Result;
 use crate::model::JointVector;

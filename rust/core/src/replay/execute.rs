@@ -3,9 +3,9 @@
 //! joint-torque feedback, safety), the supervisor, and a horizon long
 //! enough for every guarded approach and lift-off.
 
-use super::config::ReplayConfig;
 use super::playback::Playback;
-use super::supervisor::ProgramReplay;
+use super::program_replay::ProgramReplay;
+use super::replay_config::ReplayConfig;
 use crate::control::{ArmController, CartesianImpedance, ImpedanceGains, Safety, SafetyLimits, TorqueFeedback};
 use crate::error::{CoreError, Result};
 use crate::model::{ArmModel, IkOptions, JointVector};
