@@ -1,10 +1,16 @@
 //! `segreplay._core`: the thin pyo3 layer over the `segreplay` core crate.
 //!
-//! One file per concept (`linalg`, `estimation`, `program`, `replay`,
-//! `teacher`, `sim`, the file formats in `format`, the defaults in
-//! `defaults`); every array and error conversion lives in [`conv`]. Each entry point checks its input there,
-//! releases the GIL for the numerics and returns NumPy arrays. The public,
-//! typed API is the Python package `segreplay`, which wraps these.
+//! One file per part of the core: [`linalg`] (svd3), [`estimation`]
+//! (rolling WLS, impedance), [`program`] (segmentation into a task program,
+//! and the synthetic contact task it is tested on), [`replay`] (a program
+//! on the simulated arm), [`teacher`] (the simulated demonstration), [`sim`]
+//! (the closed loop over set-point arrays, the tip position), [`file_formats`]
+//! (the program and environment files and their JSON Schemas) and
+//! [`defaults`] (the core's defaults, read-only).
+//! Every array and error conversion lives in [`conv`]. Each entry point
+//! checks its input there, releases the GIL for the numerics and returns
+//! NumPy arrays. The public, typed API is the Python package `segreplay`,
+//! which wraps these.
 
 mod conv;
 mod defaults;

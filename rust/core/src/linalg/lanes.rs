@@ -6,7 +6,11 @@
 //! `[f64; N]` whose element-wise loops LLVM turns into 256-bit vector
 //! instructions when the kernel is compiled inside a function with
 //! `#[target_feature(enable = "avx2,fma")]` (see [`dispatch`]); elsewhere it
-//! becomes two SSE2 operations. No `unsafe` intrinsics are needed.
+//! becomes two SSE2 operations. This file itself needs no `unsafe`; the
+//! explicit AVX2 + FMA intrinsics (`Avx2x4`, `Pair`) are in `lanes_avx2.rs`,
+//! with the safety model they rely on (created only inside
+//! `#[target_feature]` functions reached after [`dispatch`] has confirmed
+//! the CPU features).
 
 use std::mem::MaybeUninit;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
