@@ -1,4 +1,4 @@
-"""progress: stage and counter output on a log stream, silence when disabled."""
+"""progress: a bar over a command's stages on a terminal, nothing in a pipe or with -q."""
 
 from __future__ import annotations
 
@@ -6,36 +6,57 @@ import io
 
 import pytest
 
-from segreplay.progress import Progress, stage
+from segreplay.progress import Stages
 
 
-def test_stage_writes_start_and_done() -> None:
+class Terminal(io.StringIO):
+    """A text stream that says it is a terminal."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def run_stages(stream: io.StringIO, enabled: bool = True) -> Stages:
+    with Stages(["loading", "replaying"], enabled=enabled, stream=stream, redraw=0.01) as bar:
+        with bar.stage("loading"):
+            pass
+        with bar.stage("replaying"):
+            pass
+    return bar
+
+
+def test_a_terminal_gets_a_bar_naming_each_stage() -> None:
+    out = Terminal()
+    bar = run_stages(out)
+    text = out.getvalue()
+    assert bar.shown and bar.done == 2
+    assert "loading" in text and "replaying" in text and "1/2" in text
+
+
+def test_a_pipe_gets_nothing() -> None:
     out = io.StringIO()
-    with stage("estimating", stream=out):
-        pass
-    lines = out.getvalue().splitlines()
-    assert lines[0] == "estimating ..." and lines[1].startswith("estimating ... done (")
+    bar = run_stages(out)
+    assert not bar.shown and bar.done == 2 and out.getvalue() == ""
 
 
-def test_stage_on_error_says_nothing_more() -> None:
-    out = io.StringIO()
-    with pytest.raises(RuntimeError), stage("replaying", stream=out):
-        raise RuntimeError("x")
-    assert out.getvalue() == "replaying ...\n"
+def test_quiet_is_silent_on_a_terminal() -> None:
+    out = Terminal()
+    bar = run_stages(out, enabled=False)
+    assert not bar.shown and out.getvalue() == ""
 
 
-def test_counter_logs_deciles_then_done() -> None:
-    out = io.StringIO()
-    with Progress("seeds", total=20, stream=out) as bar:
-        for _ in range(20):
-            bar.advance()
-    lines = out.getvalue().splitlines()
-    assert lines[0] == "seeds: 1/20 (5%)"
-    assert len(lines) == 11 and lines[-1].startswith("seeds: 20/20 done in")
+def test_an_error_stops_the_stage_and_removes_the_bar() -> None:
+    out = Terminal()
+    with pytest.raises(RuntimeError), Stages(["a", "b"], stream=out, redraw=0.01) as bar:
+        with bar.stage("a"):
+            raise RuntimeError("x")
+    assert bar.done == 0
+    # The bar was cleared (tqdm's leave=False ends with a carriage return and
+    # no line of its own left behind): the error message can follow cleanly.
+    assert "\n" not in out.getvalue().rstrip("\r ")
 
 
-def test_disabled_is_silent() -> None:
-    out = io.StringIO()
-    with stage("a", enabled=False, stream=out), Progress("b", total=3, enabled=False, stream=out) as bar:
-        bar.advance(3)
-    assert out.getvalue() == ""
+def test_an_unknown_stage_is_refused() -> None:
+    with Stages(["a"], stream=io.StringIO()) as bar, pytest.raises(ValueError, match="not one of"):
+        with bar.stage("b"):
+            pass

@@ -5,9 +5,10 @@ to exit codes: 0 success; 1 an error on purpose (``SegreplayError``, a bad
 file, bad data: ``OSError``, ``ValueError``) reported as one ``error: …``
 line on stderr without a traceback; 2 a usage error (argparse); 130 Ctrl-C.
 Commands write every output file through :func:`output_path` (atomic: on an
-error no partial file is left behind) and report long runs with
-:func:`segreplay.progress.stage` / :class:`segreplay.progress.Progress`
-(silenced by ``--quiet``).
+error no partial file is left behind) and show a long run's stages with
+:class:`segreplay.progress.Stages` (a progress bar on a terminal only;
+silenced by ``--quiet``), so that in a pipe stderr carries only warnings
+and errors.
 
 Adding a subcommand
 -------------------
@@ -117,7 +118,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Program robot contact tasks by demonstration (DESIGN.md).",
     )
     parser.add_argument("--version", action="version", version=f"segreplay {__version__}")
-    parser.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for register in COMMANDS:
         register(sub)

@@ -17,7 +17,7 @@ from .execution import replay
 from .figures import plot_demonstration, plot_replay, plot_stiffness, plot_timeline, spans_of
 from .metrics import evaluate
 from .program import TaskProgram
-from .progress import stage
+from .progress import Stages
 from .replay_environment import DEFAULT_DAMPING, DEFAULT_FRICTION, DEFAULT_STIFFNESS
 from .scoring import segmentation_scores
 from .segmentation import segment
@@ -97,21 +97,22 @@ def register_analyze(sub: Any) -> None:
 
 
 def _analyze(args: argparse.Namespace) -> int:
-    quiet = args.quiet
-    with stage("loading", enabled=not quiet):
-        demo, report = load_input(args)
-    with stage("segmenting", enabled=not quiet):
-        program = segment(
-            demo, window=args.window, model=args.model, f_on=args.f_on, f_off=args.f_off, source=args.demo
-        )
-    truth = _read_json(args.truth, "truth") if args.truth else demo.truth
-    scores = segmentation_scores(program, truth) if truth.get("contact_intervals") is not None else None
-    program.save(args.output)
-    if scores is not None:
-        write_json(Path(args.output).with_name("metrics.json"), {"segmentation": scores})
-    if args.plot:
-        with stage("plotting", enabled=not quiet):
-            write_figures(Path(args.plot), demo, program)
+    stages = ("loading", "segmenting", *(("plotting",) if args.plot else ()))
+    with Stages(stages, enabled=not args.quiet) as bar:
+        with bar.stage("loading"):
+            demo, report = load_input(args)
+        with bar.stage("segmenting"):
+            program = segment(
+                demo, window=args.window, model=args.model, f_on=args.f_on, f_off=args.f_off, source=args.demo
+            )
+        truth = _read_json(args.truth, "truth") if args.truth else demo.truth
+        scores = segmentation_scores(program, truth) if truth.get("contact_intervals") is not None else None
+        program.save(args.output)
+        if scores is not None:
+            write_json(Path(args.output).with_name("metrics.json"), {"segmentation": scores})
+        if args.plot:
+            with bar.stage("plotting"):
+                write_figures(Path(args.plot), demo, program)
     kinds = [s.kind for s in program.segments]
     done = [f"{report.n_out} samples at {report.rate:.0f} Hz"]
     if report.resampled:
@@ -167,10 +168,12 @@ def register_replay(sub: Any) -> None:
 def _replay(args: argparse.Namespace) -> int:
     program = TaskProgram.load(args.program)
     env = Environment.load(args.env) if args.env else None
-    with stage("replaying", enabled=not args.quiet):
-        trace = replay(program, env=env, arm=args.arm, baseline=args.baseline, seed=args.seed)
-    metrics = evaluate(trace, program)
-    trace.save(args.output)
+    with Stages(("replaying", "scoring"), enabled=not args.quiet) as bar:
+        with bar.stage("replaying"):
+            trace = replay(program, env=env, arm=args.arm, baseline=args.baseline, seed=args.seed)
+        with bar.stage("scoring"):
+            metrics = evaluate(trace, program)
+            trace.save(args.output)
     if args.metrics:
         write_json(args.metrics, {"replay": metrics})
     print(f"{args.output}: {trace.t.size} samples, {trace.end}")
@@ -218,31 +221,31 @@ def register_demo(sub: Any) -> None:
 def _demo(args: argparse.Namespace) -> int:
     from .teacher import simulate_demonstration
 
-    quiet = args.quiet
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         raise DataError(f"{out}: exists and is not a directory", "output")
-    with stage(f"simulating the teacher ({args.scenario}, seed {args.seed})", enabled=not quiet):
-        demo = simulate_demonstration(args.scenario, args.seed)
-    out.mkdir(parents=True, exist_ok=True)
-    demo_path = out / "demonstration.csv"
-    demo.save(demo_path)
-    with stage("analysing", enabled=not quiet):
-        program = segment(demo, source=demo_path)
-        scores = segmentation_scores(program, demo.truth)
-    program.save(out / "program.json")
-    env = Environment.from_dict(
-        {"surfaces": [{k: s[k] for k in _ENV_KEYS} for s in demo.truth["surfaces"]]}
-    ).to_dict()
-    arm = str(demo.truth.get("arm", "planar2"))
-    with stage("replaying", enabled=not quiet):
-        trace = replay(program, env=env, arm=arm)  # type: ignore[arg-type]
-        metrics = evaluate(trace, program)
-    trace.save(out / "trace.npz")
-    write_json(out / "env.json", env)
-    write_json(out / "metrics.json", {"segmentation": scores, "replay": metrics})
-    with stage("plotting", enabled=not quiet):
-        figures = write_figures(out, demo, program, trace)
+    with Stages(("simulating", "analysing", "replaying", "plotting"), enabled=not args.quiet) as bar:
+        with bar.stage("simulating"):
+            demo = simulate_demonstration(args.scenario, args.seed)
+            out.mkdir(parents=True, exist_ok=True)
+            demo_path = out / "demonstration.csv"
+            demo.save(demo_path)
+        with bar.stage("analysing"):
+            program = segment(demo, source=demo_path)
+            scores = segmentation_scores(program, demo.truth)
+            program.save(out / "program.json")
+        env = Environment.from_dict(
+            {"surfaces": [{k: s[k] for k in _ENV_KEYS} for s in demo.truth["surfaces"]]}
+        ).to_dict()
+        arm = str(demo.truth.get("arm", "planar2"))
+        with bar.stage("replaying"):
+            trace = replay(program, env=env, arm=arm)  # type: ignore[arg-type]
+            metrics = evaluate(trace, program)
+            trace.save(out / "trace.npz")
+            write_json(out / "env.json", env)
+            write_json(out / "metrics.json", {"segmentation": scores, "replay": metrics})
+        with bar.stage("plotting"):
+            figures = write_figures(out, demo, program, trace)
     kinds = [s.kind for s in program.segments]
     print(f"segreplay demo: {args.scenario}, seed {args.seed}, arm {arm}; output in {out}/")
     print(f"  program: {len(kinds)} segments ({kinds.count('contact')} contact)")
