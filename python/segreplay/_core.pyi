@@ -1,8 +1,31 @@
-# Type stubs of the compiled module segreplay._core (checked by mypy.stubtest).
+# Type stubs of the compiled module segreplay._core, complete: checked by
+# mypy.stubtest without --ignore-missing-stub (.ci/run), so every name the
+# module has (its __all__ included) must be here.
 from typing import Any, final
 
 import numpy as np
 from numpy.typing import NDArray
+
+__all__ = [
+    "PROGRAM_FORMAT",
+    "PROGRAM_VERSION",
+    "Environment",
+    "Program",
+    "__version__",
+    "defaults",
+    "environment_schema",
+    "estimate_impedance",
+    "program_schema",
+    "replay_program",
+    "rolling_wls",
+    "segment",
+    "sim_run",
+    "sim_tip_position",
+    "simulate_teacher",
+    "svd3",
+    "synthetic_contact_task",
+    "teacher_surfaces",
+]
 
 __version__: str
 PROGRAM_FORMAT: str
