@@ -1,7 +1,8 @@
-//! Criterion bench of one 1 kHz controller step for planar2: Cartesian
-//! impedance (kinematics, Jacobian, gravity) + joint-torque feedback
-//! (B₀ = B/5) + safety (limits and saturation). Budget: ≤ 1 µs. Wired into
-//! `kernels.rs` as `control_bench::bench_controller`.
+//! Criterion bench of one 1 kHz controller step for planar2 and spatial3:
+//! Cartesian impedance (kinematics, Jacobian, gravity) + joint-torque
+//! feedback (B₀ = B/5) + safety (limits and saturation). Budget: ≤ 1 µs, a
+//! thousandth of the control period (`benches/RESULTS.md` keeps the
+//! figures). Wired into `kernels.rs` as `control_bench::bench_controller`.
 
 use criterion::Criterion;
 use nalgebra::Vector3;
@@ -12,24 +13,27 @@ use segreplay::control::{
 use segreplay::model::{ArmModel, JointVector};
 use std::hint::black_box;
 
-/// One controller step (impedance + torque feedback + safety), planar2.
-pub fn bench_controller(c: &mut Criterion) {
-    let arm = ArmModel::planar2();
-    let q = arm.joint_vector("q", &[0.3, -1.6]).expect("two joints");
-    let qd = arm.joint_vector("qd", &[0.2, -0.1]).expect("two joints");
+/// The controller of `arm` at a pose with the elbow bent (`q = (…, 0.3,
+/// −1.6)`), moving, pressing 5 N, 5 mm from its set-point.
+fn controller_at_work(arm: &ArmModel) -> (ArmController, ArmState, Setpoint) {
+    let n = arm.n();
+    let mut q = JointVector::from_element(0.3);
+    q[n - 1] = -1.6;
+    let mut qd = JointVector::from_element(0.2);
+    qd[n - 1] = -0.1;
     let gains =
-        ImpedanceGains::critically_damped_at(&arm, &arm.kinematics(&q), nalgebra::Matrix3::identity(), [1000.0; 3])
+        ImpedanceGains::critically_damped_at(arm, &arm.kinematics(&q), nalgebra::Matrix3::identity(), [1000.0; 3])
             .expect("valid gains");
-    let feedback = TorqueFeedback::try_new(&[0.3, 0.3], &[0.06, 0.06]).expect("valid inertias");
+    let feedback = TorqueFeedback::try_new(&vec![0.3; n], &vec![0.06; n]).expect("valid inertias");
     let limits = SafetyLimits {
         torque: JointVector::from_element(40.0),
         force: 100.0,
         tip_speed: 2.0,
         joint_speed: 5.0,
     };
-    let safety = Safety::try_new(limits, 2).expect("valid limits");
-    let mut ctrl =
-        ArmController::try_new(CartesianImpedance::new(arm.clone(), gains), feedback, safety).expect("2 joints");
+    let safety = Safety::try_new(limits, n).expect("valid limits");
+    let ctrl =
+        ArmController::try_new(CartesianImpedance::new(arm.clone(), gains), feedback, safety).expect("matching joints");
     let state = ArmState {
         q,
         qd,
@@ -40,13 +44,21 @@ pub fn bench_controller(c: &mut Criterion) {
         position: arm.tip_position(&q) + Vector3::new(0.005, 0.0, -0.002),
         ..Setpoint::default()
     };
-    let mut out = ControlOutput::default();
+    (ctrl, state, setpoint)
+}
+
+/// One controller step (impedance + torque feedback + safety) per arm.
+pub fn bench_controller(c: &mut Criterion) {
     let mut g = c.benchmark_group("control");
-    g.bench_function("arm_controller_step/planar2", |b| {
-        b.iter(|| {
-            ctrl.step(black_box(&state), black_box(&setpoint), &mut out);
-            black_box(out.tau_motor)
-        })
-    });
+    for (name, arm) in [("planar2", ArmModel::planar2()), ("spatial3", ArmModel::spatial3())] {
+        let (mut ctrl, state, setpoint) = controller_at_work(&arm);
+        let mut out = ControlOutput::default();
+        g.bench_function(format!("arm_controller_step/{name}"), |b| {
+            b.iter(|| {
+                ctrl.step(black_box(&state), black_box(&setpoint), &mut out);
+                black_box(out.tau_motor)
+            })
+        });
+    }
     g.finish();
 }
