@@ -118,6 +118,22 @@ def analyze(
     return json.loads(out.read_text()), elapsed
 
 
+def in_process_speed(demo: Path, config: Path | None) -> float:
+    """The analysis alone, in this process (best of 3): recording seconds per second of
+    ``sr.segment`` on the loaded, preprocessed recording (what ``analyze`` runs after loading)."""
+    import segreplay as sr
+    from segreplay.segmentation import load_settings
+
+    d, _ = sr.preprocess(sr.Demonstration.load(demo), remove_bias=False)
+    settings = load_settings(config) if config is not None else {}
+    best = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        sr.segment(d, settings=settings)
+        best = min(best, time.perf_counter() - t0)
+    return float(d.t[-1] - d.t[0]) / best
+
+
 def _fmt(x: Any, spec: str) -> str:
     return "—" if x is None else format(x, spec)
 
@@ -129,14 +145,16 @@ def row(name: str, s: dict[str, Any]) -> str:
     return (
         f"| {name} | {s['contacts_found']} / {s['contacts_true']} | {on} | {off} | "
         f"{_fmt(s['normal_max_deg'], '.1f')} | {_fmt(s['iou_min'], '.2f')} | "
-        f"{'—' if share is None else f'{100 * share:.0f} %'} | {s['speed']:.0f}× |"
+        f"{'—' if share is None else f'{100 * share:.0f} %'} | {_fmt(s.get('analysis_speed'), '.0f')}× | "
+        f"{s['speed']:.0f}× |"
     )
 
 
 HEADER = (
     "| recording | contacts found / true | onset error, s (min … max) | release error, s (min … max) "
-    "| worst normal, ° | worst IoU | unidentified contact time | analysis speed (× real time) |\n"
-    "|---|---|---|---|---|---|---|---|"
+    "| worst normal, ° | worst IoU | unidentified contact time | analysis (× real time) "
+    "| whole `analyze` command (× real time) |\n"
+    "|---|---|---|---|---|---|---|---|---|"
 )
 
 
@@ -163,6 +181,7 @@ def main() -> int:
             s = score(program, truth)
             duration = program["segments"][-1]["t_end"] - program["segments"][0]["t_start"]
             s["speed"] = duration / elapsed
+            s["analysis_speed"] = in_process_speed(demo, args.config)
             if args.check_truth_free:
                 bare, _ = analyze(demo, Path(tmp) / "bare.json", truth_free=True, config=args.config)
                 for p in (program, bare):

@@ -19,7 +19,7 @@ import segreplay as sr
 from segreplay import _core, sim
 from segreplay.cli import main
 from segreplay.datasets import synthetic_contact_task
-from segreplay.execution import default_environment
+from segreplay.replay_environment import default_environment
 from segreplay.segmentation import default_settings
 from segreplay.teacher import SCENARIOS
 

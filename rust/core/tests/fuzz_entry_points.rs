@@ -17,9 +17,10 @@ use segreplay::estimation::impedance::{estimate_impedance, ImpedanceConfig, Mode
 use segreplay::estimation::rolling_wls::rolling_wls;
 use segreplay::linalg::svd3_batch;
 use segreplay::model::{ArmModel, JointVector};
-use segreplay::program::{analyze, segment, SegmentConfig, TaskProgram};
+use segreplay::program::TaskProgram;
 use segreplay::replay::{replay, start_pose, ReplayConfig, ReplayMode, ReplaySetup};
 use segreplay::rollout::{run, ArraySetpoints, Trace};
+use segreplay::segmentation::{analyze, segment, AnalysisSettings};
 use segreplay::sim::teacher::{run_teacher, Scenario, TeacherConfig};
 use segreplay::sim::{Environment, MotorParams, Plant, PlantConfig, Surface};
 use std::sync::OnceLock;
@@ -143,7 +144,7 @@ fn wipe() -> &'static (Vec<f64>, Vec<f64>, Vec<f64>) {
     })
 }
 
-fn segment_config() -> impl Strategy<Value = SegmentConfig> {
+fn segment_config() -> impl Strategy<Value = AnalysisSettings> {
     let opt = || prop_oneof![Just(None), hostile().prop_map(Some)];
     (
         impedance_config(),
@@ -158,7 +159,7 @@ fn segment_config() -> impl Strategy<Value = SegmentConfig> {
     )
         .prop_map(
             |(impedance, f_on, f_off, dwell, constrained_ratio, min_segment, onset_sigmas, force_bias, path_rate)| {
-                SegmentConfig {
+                AnalysisSettings {
                     impedance,
                     f_on,
                     f_off,
@@ -168,7 +169,7 @@ fn segment_config() -> impl Strategy<Value = SegmentConfig> {
                     onset_sigmas,
                     force_bias,
                     path_rate,
-                    ..SegmentConfig::default()
+                    ..AnalysisSettings::default()
                 }
             },
         )
@@ -372,7 +373,7 @@ fn program() -> &'static TaskProgram {
         };
         let d = try_contact_task(&cfg).expect("valid");
         let flat = |v: &[[f64; 3]]| v.iter().flatten().copied().collect::<Vec<f64>>();
-        segment(&d.t, &flat(&d.p), &flat(&d.f), &SegmentConfig::default()).expect("the wipe segments")
+        segment(&d.t, &flat(&d.p), &flat(&d.f), &AnalysisSettings::default()).expect("the wipe segments")
     })
 }
 

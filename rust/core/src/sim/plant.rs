@@ -1,6 +1,6 @@
 //! The simulated plant: rapier links (the private `rapier_arm` module),
 //! one motor and transmission per joint ([`motor`](super::motor)), the
-//! contact law against the [`Environment`](super::Environment) ([`contact`](super::contact)) and
+//! contact law against the [`Environment`](super::Environment) ([`contact_law`](super::contact_law)) and
 //! the sensors ([`sensors`](super::sensors)), stepped together at `dt`.
 //!
 //! One [`Plant::step`] of `dt` runs `link_substeps` rapier steps of
@@ -13,14 +13,14 @@
 //! `tests/sim_step_allocations.rs`); rapier's pipeline step makes about 20
 //! small allocations.
 
-use super::config::PlantConfig;
-use super::contact::{ContactForce, ContactState};
+use super::contact_law::{ContactForce, ContactState};
 use super::motor::{MotorParams, MotorState};
+use super::plant_config::PlantConfig;
 use super::rapier_arm::RapierArm;
 use super::readings::PlantReadings;
-use super::sensors::Noise;
 use crate::error::{CoreError, Result};
 use crate::model::{ArmModel, JointVector, MAX_JOINTS};
+use crate::rng::Rng;
 use nalgebra::{DMatrix, Vector3};
 
 /// A simulated arm in its environment.
@@ -31,7 +31,7 @@ pub struct Plant {
     motors: [MotorParams; MAX_JOINTS],
     rotors: [MotorState; MAX_JOINTS],
     contacts: Vec<ContactState>,
-    noise: Noise,
+    noise: Rng,
     t: f64,
     tau_m: JointVector,
     readings: PlantReadings,
@@ -96,7 +96,7 @@ impl Plant {
         let mut rapier = RapierArm::new(&arm, h, config.solver_substeps)?;
         rapier.set_joint_terms(&armature, &damping, &friction);
         let contacts = vec![ContactState::default(); config.environment.surfaces.len()];
-        let noise = Noise::new(config.sensors.seed);
+        let noise = Rng::new(config.sensors.seed);
         let mut plant = Plant {
             arm,
             rapier,
@@ -137,7 +137,7 @@ impl Plant {
             };
         }
         self.contacts.iter_mut().for_each(ContactState::reset);
-        self.noise = Noise::new(self.config.sensors.seed);
+        self.noise = Rng::new(self.config.sensors.seed);
         self.t = 0.0;
         self.tau_m = JointVector::zeros();
         self.read();
