@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .errors import DataError
-from .validate import SEED_MAX, integer, real
+from .validate import SEED_MAX, array, integer, real
 
 if TYPE_CHECKING:
     from .demonstration import Demonstration
@@ -210,8 +210,8 @@ def synthetic_impedance(
     >>> float(np.sqrt(np.mean(x**2)))  # doctest: +ELLIPSIS
     0.0001...
     """
-    duration = _positive(duration, "duration")
-    rate = _positive(rate, "rate")
+    duration = real(duration, "duration", positive=True)
+    rate = real(rate, "rate", positive=True)
     if not duration * rate <= MAX_SAMPLES:
         raise DataError(
             f"duration: {duration} s at {rate} Hz is more than {MAX_SAMPLES:.0e} samples", "duration"
@@ -225,10 +225,10 @@ def synthetic_impedance(
     soft = np.broadcast_to(np.asarray(soft_rms, dtype=np.float64), np.shape(soft_rms) or (2,))
     if soft.shape != (2,):
         raise DataError(f"soft_rms: expected a float or a pair, got {soft_rms!r}", "soft_rms")
-    rms = np.array([_nonnegative(stiff_rms, "stiff_rms"), *(_nonnegative(r, "soft_rms") for r in soft)])
-    force_noise = _nonnegative(force_noise, "force_noise")
-    position_noise = _nonnegative(position_noise, "position_noise")
-    off = _vector(offset, "offset")
+    rms = np.array([real(stiff_rms, "stiff_rms", lo=0.0), *(real(r, "soft_rms", lo=0.0) for r in soft)])
+    force_noise = real(force_noise, "force_noise", lo=0.0)
+    position_noise = real(position_noise, "position_noise", lo=0.0)
+    off = array(offset, "offset", (3,))
 
     rng = np.random.default_rng(integer(seed, "seed", lo=0))
     rotation = _random_rotation(rng)
@@ -239,9 +239,9 @@ def synthetic_impedance(
     if K is None:
         k_true = rotation @ np.diag(DEFAULT_PRINCIPAL_STIFFNESS) @ rotation.T + _skew(s)
     else:
-        k_true = _matrix(K, "K")
-    b_true = np.zeros((3, 3)) if B is None else _matrix(B, "B")
-    m_true = np.zeros((3, 3)) if M is None else _matrix(M, "M")
+        k_true = array(K, "K", (3, 3))
+    b_true = np.zeros((3, 3)) if B is None else array(B, "B", (3, 3))
+    m_true = np.zeros((3, 3)) if M is None else array(M, "M", (3, 3))
     frame = _principal_axes(k_true) if axes is None else _orthonormal(axes, "axes")
 
     t = np.arange(n) / rate
@@ -333,39 +333,8 @@ def _principal_axes(k: Array) -> Array:
     return v
 
 
-def _positive(x: float, field: str) -> float:
-    value = float(x)
-    if not (np.isfinite(value) and value > 0):
-        raise DataError(f"{field}: expected a finite value > 0, got {x!r}", field)
-    return value
-
-
-def _nonnegative(x: float, field: str) -> float:
-    value = float(x)
-    if not (np.isfinite(value) and value >= 0):
-        raise DataError(f"{field}: expected a finite value >= 0, got {x!r}", field)
-    return value
-
-
-def _finite_array(x: ArrayLike, field: str, shape: tuple[int, ...]) -> Array:
-    arr = np.array(x, dtype=np.float64)
-    if arr.shape != shape:
-        raise DataError(f"{field}: expected shape {shape}, got {arr.shape}", field)
-    if not np.all(np.isfinite(arr)):
-        raise DataError(f"{field}: non-finite entry", field)
-    return arr
-
-
-def _vector(x: ArrayLike, field: str) -> Array:
-    return _finite_array(x, field, (3,))
-
-
-def _matrix(x: ArrayLike, field: str) -> Array:
-    return _finite_array(x, field, (3, 3))
-
-
 def _orthonormal(x: ArrayLike, field: str) -> Array:
-    arr = _matrix(x, field)
+    arr = array(x, field, (3, 3))
     if np.abs(arr.T @ arr - np.eye(3)).max() > 1e-9:
         raise DataError(f"{field}: the columns must be orthonormal", field)
     return arr
@@ -378,9 +347,9 @@ CONTACT_FRICTION: float = _core.defaults()["table"]["friction"]
 
 
 def _plane(point: ArrayLike, normal: ArrayLike, stiffness: float = CONTACT_STIFFNESS) -> dict[str, Any]:
-    n = _vector(normal, "normal")
+    n = array(normal, "normal", (3,))
     return {
-        "point": _vector(point, "point").tolist(),
+        "point": array(point, "point", (3,)).tolist(),
         "normal": (n / np.linalg.norm(n)).tolist(),
         "stiffness": stiffness,
         "damping": CONTACT_DAMPING,
@@ -484,25 +453,25 @@ def synthetic_contact_task(
             f"surfaces: each plane needs point, normal, stiffness, damping, friction ({e})", "surfaces"
         ) from None
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    bias = _vector(force_bias, "force_bias")
+    bias = array(force_bias, "force_bias", (3,))
     d = _core.synthetic_contact_task(
         points,
         normals,
         params["stiffness"],
         params["damping"],
         params["friction"],
-        _positive(rate, "rate"),
+        real(rate, "rate", positive=True),
         integer(seed, "seed", lo=0, hi=SEED_MAX),
-        _nonnegative(force_noise, "force_noise"),
-        _nonnegative(position_noise, "position_noise"),
+        real(force_noise, "force_noise", lo=0.0),
+        real(position_noise, "position_noise", lo=0.0),
         tuple(bias.tolist()),
         (float(force_range[0]), float(force_range[1])),
         integer(strokes, "strokes", lo=0),
-        _positive(stroke_length, "stroke_length"),
-        _positive(stroke_time, "stroke_time"),
-        None if lateral_amplitude is None else _nonnegative(lateral_amplitude, "lateral_amplitude"),
-        _positive(stick_velocity, "stick_velocity"),
-        _positive(approach_height, "approach_height"),
+        real(stroke_length, "stroke_length", positive=True),
+        real(stroke_time, "stroke_time", positive=True),
+        None if lateral_amplitude is None else real(lateral_amplitude, "lateral_amplitude", lo=0.0),
+        real(stick_velocity, "stick_velocity", positive=True),
+        real(approach_height, "approach_height", positive=True),
         integer(contacts, "contacts", lo=0),
         bool(scenario == "table_to_edge" if slide_into_second is None else slide_into_second),
     )

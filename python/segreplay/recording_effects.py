@@ -37,6 +37,7 @@ from numpy.typing import NDArray
 
 from .demonstration import Demonstration
 from .errors import DataError
+from .validate import real
 
 __all__ = [
     "add_free_space_force",
@@ -51,13 +52,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-
-
-def _positive(x: float, name: str) -> float:
-    v = float(x)
-    if not np.isfinite(v) or v <= 0:
-        raise DataError(f"{name}: expected a positive finite number, got {x!r}", name)
-    return v
 
 
 def _with(demo: Demonstration, **changes: Any) -> Demonstration:
@@ -83,7 +77,7 @@ def _contact_mask(demo: Demonstration) -> NDArray[np.bool_]:
 
 def hold_force(demo: Demonstration, rate: float) -> Demonstration:
     """The force as a sensor updating at ``rate`` Hz records it: each value held until the next update."""
-    rate = _positive(rate, "rate")
+    rate = real(rate, "rate", positive=True)
     t = demo.t
     k = np.floor((t - t[0]) * rate + 1e-9).astype(np.int64)
     first = np.flatnonzero(np.r_[True, k[1:] != k[:-1]])
@@ -138,7 +132,7 @@ def compliant_tool(demo: Demonstration, stiffness: float) -> Demonstration:
     ``f`` is the force on the environment, so the recorded pose comes closer
     to the surface the harder the tool pushes (the tip stays on it).
     """
-    k = _positive(stiffness, "stiffness")
+    k = real(stiffness, "stiffness", positive=True)
     return _with(demo, p=demo.p + demo.f / k)
 
 
@@ -159,7 +153,7 @@ def guide_free_motion(
     level = float(fraction) * float(np.median(np.linalg.norm(f[inside], axis=1)))
     v = np.gradient(demo.p, demo.t, axis=0)
     sp = np.linalg.norm(v, axis=1)
-    ref = float(np.percentile(sp[~inside], 90)) if speed is None else _positive(speed, "speed")
+    ref = float(np.percentile(sp[~inside], 90)) if speed is None else real(speed, "speed", positive=True)
     gain = np.minimum(sp / max(ref, 1e-12), 1.0)
     unit = v / np.maximum(sp, 1e-12)[:, None]
     f[~inside] -= (level * gain)[~inside, None] * unit[~inside]
@@ -205,8 +199,8 @@ def model_based_estimate(
     per axis and ``error_time`` s correlation time: a dynamic model's error
     changes with the pose) and white noise of ``noise`` N.
     """
-    rate = _positive(rate, "rate")
-    tau = _positive(error_time, "error_time")
+    rate = real(rate, "rate", positive=True)
+    tau = real(error_time, "error_time", positive=True)
     t = np.arange(demo.t[0], demo.t[-1], 1.0 / rate)
     p = np.column_stack([np.interp(t, demo.t, demo.p[:, k]) for k in range(3)])
     f = np.column_stack([np.interp(t, demo.t, demo.f[:, k]) for k in range(3)])
@@ -228,7 +222,7 @@ def delay_force(demo: Demonstration, delay: float) -> Demonstration:
 
 def scale_force(demo: Demonstration, factor: float) -> Demonstration:
     """The force times ``factor`` (a heavier or a lighter hand, a sensor in other units)."""
-    return _with(demo, f=demo.f * _positive(factor, "factor"))
+    return _with(demo, f=demo.f * real(factor, "factor", positive=True))
 
 
 def _smooth_noise(rng: np.random.Generator, n: int, dt: float, corr: float, dims: int) -> Array:
@@ -276,7 +270,7 @@ def synthetic_writing(
         board), ``surface_point``, ``scenario = "writing"``.
     """
     rng = np.random.default_rng(seed)
-    dt = 1.0 / _positive(rate, "rate")
+    dt = 1.0 / real(rate, "rate", positive=True)
     n_hat = np.asarray(normal, dtype=np.float64)
     n_hat = n_hat / np.linalg.norm(n_hat)
     helper = np.array([0.0, 0.0, 1.0]) if abs(n_hat[2]) < 0.9 else np.array([1.0, 0.0, 0.0])

@@ -37,6 +37,7 @@ from .demonstration import check_rows
 from .errors import DataError
 from .fileio import atomic_path
 from .linalg import as_float64
+from .validate import array, real
 
 __all__ = [
     "DEFAULTS",
@@ -61,24 +62,6 @@ DEFAULTS: dict[str, Any] = _core.defaults()
 _TABLE: dict[str, float] = DEFAULTS["table"]
 _MOTOR: dict[str, float] = DEFAULTS["motor"]
 _JOINTS: dict[str, int] = {name: a["joints"] for name, a in DEFAULTS["arms"].items()}
-
-
-def _finite(value: float, name: str, *, positive: bool = False, nonneg: bool = False) -> float:
-    v = float(value)
-    if not math.isfinite(v) or (positive and v <= 0.0) or (nonneg and v < 0.0):
-        need = " > 0" if positive else " >= 0" if nonneg else ""
-        raise DataError(f"{name}: must be finite{need}, got {value!r}", name)
-    return v
-
-
-def _vec(x: ArrayLike, name: str, n: int = 3) -> NDArray[np.float64]:
-    a = as_float64(x, name)
-    if a.shape != (n,):
-        raise DataError(f"{name}: expected ({n},) float64, got {a.shape}", name)
-    if not np.isfinite(a).all():
-        i = int(np.argmax(~np.isfinite(a)))
-        raise DataError(f"{name}: non-finite value at index {i}", name, i)
-    return np.ascontiguousarray(a)
 
 
 @dataclass(frozen=True)
@@ -310,7 +293,7 @@ class SimResult:
 
 def tip_position(arm: Arm, q: ArrayLike) -> NDArray[np.float64]:
     """The tool tip of ``arm`` at joint angles ``q`` (base frame, m)."""
-    return np.array(_core.sim_tip_position(arm.name, _vec(q, "q", arm.n)))
+    return np.array(_core.sim_tip_position(arm.name, array(q, "q", (arm.n,))))
 
 
 def run(
@@ -364,11 +347,11 @@ def run(
     pos = check_rows(position, "position", None, 3)
     vel = None if velocity is None else check_rows(velocity, "velocity", len(pos), 3)
     frc = None if force is None else check_rows(force, "force", len(pos), 3)
-    q0a = _vec(DEFAULTS["arms"][arm.name]["rest_pose"] if q0 is None else q0, "q0", n)
-    qd0a = _vec(np.zeros(n) if qd0 is None else qd0, "qd0", n)
+    q0a = array(DEFAULTS["arms"][arm.name]["rest_pose"] if q0 is None else q0, "q0", (n,))
+    qd0a = array(np.zeros(n) if qd0 is None else qd0, "qd0", (n,))
     c = controller
-    stiffness = _vec(c.stiffness, "controller.stiffness")
-    damping = None if c.damping is None else _vec(c.damping, "controller.damping")
+    stiffness = array(c.stiffness, "controller.stiffness", (3,))
+    damping = None if c.damping is None else array(c.damping, "controller.damping", (3,))
     frame = as_float64(c.frame, "controller.frame")
     if frame.shape != (3, 3):
         raise DataError(f"controller.frame: expected (3,3) float64, got {frame.shape}", "controller.frame")
@@ -377,7 +360,7 @@ def run(
     )
     s = sensors
     sensor_row = np.array(
-        [s.force_noise, *_vec(s.force_bias, "sensors.force_bias"), s.angle_noise, s.torque_noise],
+        [s.force_noise, *array(s.force_bias, "sensors.force_bias", (3,)), s.angle_noise, s.torque_noise],
         dtype=np.float64,
     )
     if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
@@ -399,8 +382,8 @@ def run(
         stiffness,
         damping,
         np.ascontiguousarray(frame),
-        _finite(c.b0_ratio, "controller.b0_ratio", positive=True),
-        _finite(c.joint_damping, "controller.joint_damping", nonneg=True),
+        real(c.b0_ratio, "controller.b0_ratio", positive=True),
+        real(c.joint_damping, "controller.joint_damping", lo=0.0),
         limits,
         pos,
         vel,
@@ -409,7 +392,7 @@ def run(
         qd0a,
         sensor_row,
         int(seed),
-        _finite(dt, "dt", positive=True),
+        real(dt, "dt", positive=True),
         int(link_substeps),
         int(motor_substeps),
         int(solver_substeps),

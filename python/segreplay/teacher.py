@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 from . import _core
 from .demonstration import Demonstration
 from .errors import DataError
+from .validate import real, vector
 
 __all__ = ["SCENARIOS", "TeacherRun", "simulate_demonstration", "simulate_teacher"]
 
@@ -76,22 +77,6 @@ class TeacherRun:
     penetration: NDArray[np.float64]
 
 
-def _real(value: Any, field: str, *, lo: float | None = None, positive: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise DataError(f"{field}: expected a number, got {type(value).__name__}", field)
-    v = float(value)
-    if not math.isfinite(v) or (lo is not None and v < lo) or (positive and v <= 0.0):
-        want = "> 0" if positive else f"≥ {lo}" if lo is not None else "finite"
-        raise DataError(f"{field}: must be finite and {want}, got {v}", field)
-    return v
-
-
-def _vec3(value: Any, field: str) -> list[float]:
-    if isinstance(value, (str, bytes)) or not isinstance(value, (Sequence, np.ndarray)) or len(value) != 3:
-        raise DataError(f"{field}: expected 3 numbers, got {value!r}", field)
-    return [_real(v, f"{field}[{i}]") for i, v in enumerate(value)]
-
-
 def _surfaces(scenario: str, env: Any) -> list[tuple[list[float], list[float], float, float, float]]:
     """``env`` (DESIGN.md's environment JSON form) as plane tuples; a key left
     out of a surface takes the scenario's value for the surface at that index
@@ -119,8 +104,8 @@ def _surfaces(scenario: str, env: Any) -> list[tuple[list[float], list[float], f
         if i >= len(defaults) and not {"point", "normal"} <= set(s):
             raise DataError(f"{field}: an extra surface needs 'point' and 'normal'", field)
         merged = {**base, **s}
-        point = _vec3(merged["point"], f"{field}.point")
-        normal = _vec3(merged["normal"], f"{field}.normal")
+        point = vector(merged["point"], f"{field}.point")
+        normal = vector(merged["normal"], f"{field}.normal")
         norm = math.sqrt(sum(c * c for c in normal))
         if norm < 1e-9:
             raise DataError(f"{field}.normal: must be non-zero", f"{field}.normal")
@@ -128,9 +113,9 @@ def _surfaces(scenario: str, env: Any) -> list[tuple[list[float], list[float], f
             (
                 point,
                 [c / norm for c in normal],
-                _real(merged["stiffness"], f"{field}.stiffness", positive=True),
-                _real(merged["damping"], f"{field}.damping", lo=0.0),
-                _real(merged["friction"], f"{field}.friction", lo=0.0),
+                real(merged["stiffness"], f"{field}.stiffness", positive=True),
+                real(merged["damping"], f"{field}.damping", lo=0.0),
+                real(merged["friction"], f"{field}.friction", lo=0.0),
             )
         )
     return out
@@ -148,8 +133,8 @@ def _noise(noise: Any) -> dict[str, Any]:
         )
     out = {**DEFAULT_NOISE, **noise}
     for key in ("force_std", "position_std", "angle_std", "torque_std"):
-        out[key] = _real(out[key], f"noise.{key}", lo=0.0)
-    out["force_bias"] = _vec3(out["force_bias"], "noise.force_bias")
+        out[key] = real(out[key], f"noise.{key}", lo=0.0)
+    out["force_bias"] = vector(out["force_bias"], "noise.force_bias")
     return out
 
 
@@ -170,7 +155,7 @@ def simulate_teacher(
         raise DataError(f"seed: expected an integer in [0, 2**64), got {seed!r}", "seed")
     surfaces = None if env is None else _surfaces(scenario, env)
     n = _noise(noise)
-    ratio = _real(inertia_ratio, "inertia_ratio", positive=True)
+    ratio = real(inertia_ratio, "inertia_ratio", positive=True)
     if ratio > 1.0:
         raise DataError(f"inertia_ratio: must lie in (0, 1], got {ratio}", "inertia_ratio")
     try:

@@ -1,9 +1,12 @@
 """Checks of arguments that must happen in Python, before the core sees them.
 
-:func:`integer` is the one check of an integer argument (a window in
+The one module of such checks (every Python module calls these, none
+writes its own): :func:`integer` for an integer argument (a window in
 samples, a count, a seed): a float, a string, ``None`` or a ``bool`` is not
 one, and a value outside the range is a :class:`DataError` naming the
-argument, never an ``OverflowError`` or ``TypeError`` from a conversion.
+argument, never an ``OverflowError`` or ``TypeError`` from a conversion;
+:func:`real` for one number, :func:`vector` for a few given one by one (a
+point, a normal), :func:`array` for a finite float64 array of a fixed shape.
 """
 
 from __future__ import annotations
@@ -11,11 +14,15 @@ from __future__ import annotations
 import math
 import numbers
 import operator
+from collections.abc import Sequence
 from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
 
 from .errors import DataError
 
-__all__ = ["SEED_MAX", "integer", "real"]
+__all__ = ["SEED_MAX", "array", "integer", "real", "vector"]
 
 SEED_MAX = 2**64 - 1
 """Largest seed: the core's generators take 64-bit seeds."""
@@ -78,3 +85,25 @@ def real(
     if math.isnan(x) or (finite and math.isinf(x)) or out_of_range:
         raise DataError(f"{name}: expected {want}, got {x!r}", name)
     return x
+
+
+def vector(value: Any, name: str, n: int = 3) -> list[float]:
+    """``value`` as ``n`` real numbers (each checked by :func:`real`, named ``name[i]``)."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, (Sequence, np.ndarray)) or len(value) != n:
+        raise DataError(f"{name}: expected {n} numbers, got {repr(value)[:40]}", name)
+    return [real(v, f"{name}[{i}]") for i, v in enumerate(value)]
+
+
+def array(value: Any, name: str, shape: tuple[int, ...]) -> NDArray[np.float64]:
+    """``value`` as a new finite float64 array of ``shape``, or a :class:`DataError` naming
+    ``name`` (and the first non-finite entry's flat index)."""
+    try:
+        a = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise DataError(f"{name}: expected numbers of shape {shape}, got {repr(value)[:40]}", name) from None
+    if a.shape != shape:
+        raise DataError(f"{name}: expected shape {shape}, got {a.shape}", name)
+    bad = np.flatnonzero(~np.isfinite(a))
+    if bad.size:
+        raise DataError(f"{name}: non-finite value at index {int(bad[0])}", name, int(bad[0]))
+    return a
