@@ -61,6 +61,8 @@ def test_public_integer_arguments(small: dict[str, Any]) -> None:
                 and key == "seed"
             ):
                 continue  # numpy's generator (synthetic_impedance) takes any non-negative seed
+            if key == "derivative_order " and bad is None:
+                continue  # sr.segment's impedance overrides: None means the settings' own value
             with pytest.raises(sr.DataError) as e:
                 call(bad)
             assert e.value.field == name, (key, bad, str(e.value))

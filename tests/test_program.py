@@ -382,8 +382,10 @@ def test_recording_that_starts_and_ends_in_contact() -> None:
     demo = synthetic_contact_task(seed=0)
     inside = (demo.t > 3.0) & (demo.t < 5.0)
     cut = sr.Demonstration(t=demo.t[inside] - demo.t[inside][0], p=demo.p[inside], f=demo.f[inside])
-    prog = sr.segment(cut)
+    with pytest.warns(sr.SegreplayWarning, match="no free space"):
+        prog = sr.segment(cut)
     assert [s.kind for s in prog.segments] == ["contact"]
+    assert prog.analysis.bias_source == "none"
     assert prog.analysis.force_bias == (0.0, 0.0, 0.0)  # no free space: no bias removed
     assert prog.segments[0].normal is not None
     assert _angle_deg(prog.segments[0].normal, [0.0, 0.0, 1.0]) < 2.0

@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -199,7 +200,10 @@ def test_a_slowly_erring_model_based_estimate(seed: int) -> None:
 
     firm = {"pressed_quantile": 0.75}
     assert check(sr.segment(demo, settings=firm))
-    assert not check(sr.segment(demo, settings={**firm, "free_space": "constant"}))
+    with warnings.catch_warnings():
+        # A constant free-space force can merge everything (no free part left: a warning).
+        warnings.simplefilter("ignore", sr.SegreplayWarning)
+        assert not check(sr.segment(demo, settings={**firm, "free_space": "constant"}))
 
 
 @pytest.mark.parametrize("factor", [0.2, 5.0])

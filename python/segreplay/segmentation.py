@@ -26,7 +26,7 @@ from .demonstration import check_rows, check_time
 from .errors import DataError, SegreplayWarning
 from .linalg import as_float64
 from .program import Array, TaskProgram
-from .validate import integer
+from .validate import SEED_MAX, integer
 
 __all__ = ["SegmentationAnalysis", "default_settings", "load_settings", "segment"]
 
@@ -280,7 +280,7 @@ def segment(
             given[name] = float(args[name])
     imp = {n: args[n] for n in _IMPEDANCE if args[n] is not None}
     if derivative_order is not None:
-        imp["derivative_order"] = integer(derivative_order, "derivative_order", lo=0)
+        imp["derivative_order"] = integer(derivative_order, "derivative_order", lo=0, hi=SEED_MAX)
     if imp:
         given["impedance"] = _merge(dict(given.get("impedance") or {}), imp)
     if force_bias is not None:

@@ -159,9 +159,11 @@ fn split_off_surface(
         // The free neighbours on either side, for the free-space test.
         let lo = contacts.get(k.wrapping_sub(1)).map_or(0, |c| c.1 + 1);
         let hi = contacts.get(k + 1).map_or(n - 1, |c| c.0 - 1);
+        // Away from the surface either way (a tool cannot be far inside it:
+        // a force sign reversed puts the "normal" into the surface).
         for (i, o) in off.iter_mut().enumerate().take(hi + 1).skip(lo) {
-            let above = height(i) > tol;
-            *o = Some(o.unwrap_or(false) || above);
+            let away = height(i).abs() > tol;
+            *o = Some(o.unwrap_or(false) || away);
         }
         // Off the surface only for at least `min_segment`: a shorter lift is
         // a touch that varied (a compliant tool's light moment), not a departure.
@@ -200,7 +202,7 @@ fn is_drag(rec: &Recording, r: &[[f64; 3]], (a, b): (usize, usize), s: &Analysis
             } else {
                 0.0
             };
-            i64::from(c > s.slide_across_max) - i64::from(c < -s.slide_across_max)
+            i64::from(c > s.drag_alignment) - i64::from(c < -s.drag_alignment)
         })
         .sum();
     net.unsigned_abs() as f64 >= s.drag_share * (b + 1 - a) as f64

@@ -151,10 +151,15 @@ pub struct AnalysisSettings {
     /// A force interval is a hand dragging the tool through free space, not
     /// a contact, when at least this share of its samples (net of those
     /// moving the other way) move faster than `slide_speed_min` along the
-    /// force, one way (`v̂·f̂` beyond `±slide_across_max`): a surface pushes
+    /// force, one way (`v̂·f̂` beyond `±drag_alignment`): a surface pushes
     /// across the motion it allows, friction alone is bounded by `μ F_n`,
     /// and a compliant tool's deflection goes both ways. Default 0.5.
     pub drag_share: f64,
+    /// … and "along the force" is within `acos` of this of the motion:
+    /// friction tilts a contact's force from the normal by `atan μ` only
+    /// (31° at μ = 0.6), so a force within 37° of the motion (0.8: friction
+    /// above μ = 0.75 on every moving sample) is no surface's. Default 0.8.
+    pub drag_alignment: f64,
     /// The sliding path pins the normal when its second principal
     /// excursion across the normal is at least this many times the excursion
     /// along the push (which a compliant tool's deflection and the
@@ -208,6 +213,7 @@ impl Default for AnalysisSettings {
             push_share: 0.4,
             min_segment: 0.3,
             drag_share: 0.5,
+            drag_alignment: 0.8,
             slide_speed_min: 0.01,
             slide_speed_fraction: 0.3,
             slide_across_max: 0.5,
@@ -274,6 +280,7 @@ impl AnalysisSettings {
             ("slide_across_max", s.slide_across_max),
             ("surface_lift_fraction", s.surface_lift_fraction),
             ("drag_share", s.drag_share),
+            ("drag_alignment", s.drag_alignment),
             ("pressed_quantile", s.pressed_quantile),
         ] {
             check(name, v, v > 0.0 && v < 1.0, "in (0, 1)")?;
