@@ -134,6 +134,10 @@ def in_process_speed(demo: Path, config: Path | None) -> float:
     return float(d.t[-1] - d.t[0]) / best
 
 
+def _times(x: Any) -> str:
+    return "—" if x is None else f"{x:.0f}×"
+
+
 def _fmt(x: Any, spec: str) -> str:
     return "—" if x is None else format(x, spec)
 
@@ -145,7 +149,7 @@ def row(name: str, s: dict[str, Any]) -> str:
     return (
         f"| {name} | {s['contacts_found']} / {s['contacts_true']} | {on} | {off} | "
         f"{_fmt(s['normal_max_deg'], '.1f')} | {_fmt(s['iou_min'], '.2f')} | "
-        f"{'—' if share is None else f'{100 * share:.0f} %'} | {_fmt(s.get('analysis_speed'), '.0f')}× | "
+        f"{'—' if share is None else f'{100 * share:.0f} %'} | {_times(s.get('analysis_speed'))} | "
         f"{s['speed']:.0f}× |"
     )
 
