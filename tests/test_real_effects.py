@@ -180,11 +180,11 @@ def test_a_recording_cut_to_the_contact(seed: int) -> None:
 def test_a_slowly_erring_model_based_estimate(seed: int) -> None:
     """A robot's model-based force estimate: 16 presses resampled to 20 Hz, ~1 N of error varying
     over 3 s, 0.02 N of noise, analysed with the surfaces fitted on each contact's firmly pressed
-    quarter (``pressed_quantile = 0.75``; the default, the pressed half, merges five presses into one
-    12.9 s segment on seed 0). No contact segment is longer than three times the longest press, at
-    least three quarters of the presses are found (overlap ≥ 0.5; measured 12, 15 and 16 of 16 on
-    seeds 0–2), and the median normal is within 10° of the surface's. With a constant free-space
-    force the error merges them."""
+    quarter (``pressed_quantile = 0.75``; the default, the pressed half, merges presses into one
+    16.6 s segment on seed 0). No contact segment is longer than three times the longest press, at
+    least three quarters of the presses are found (overlap ≥ 0.5; measured 12, 13 and 14 of 16 on
+    seeds 0–2), and the median normal is within 10° of the surface's (5.2–6.2°). With a constant
+    free-space force the error merges them."""
     demo = ds.model_based_estimate(ds.synthetic_contact_task(seed, contacts=16, strokes=0), seed=seed)
     true = demo.truth["contact_intervals"]
     longest = max(b - a for a, b in true)
