@@ -241,3 +241,27 @@ def test_analyze_says_when_no_bias_was_measured(tmp_path: Path) -> None:
         warnings = [line for line in r.stderr.splitlines() if line.startswith("warning:")]
         assert len(warnings) == lines and len(r.stderr.splitlines()) == lines, r.stderr
         assert sr.TaskProgram.load(tmp_path / f"{name}.json").analysis.bias_source == source
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda d: ds.hold_force(d, float("nan")),
+        lambda d: ds.add_free_space_force(d, drift=(1.0, float("inf"), 0.0)),
+        lambda d: ds.add_free_space_force(d, pose_gain=np.ones(4)),
+        lambda d: ds.add_free_space_force(d, tool_mass=-1.0),
+        lambda d: ds.compliant_tool(d, 0.0),
+        lambda d: ds.guide_free_motion(d, float("nan")),
+        lambda d: ds.cut_to_contact(d, -1.0),
+        lambda d: ds.model_based_estimate(d, error=-1.0),
+        lambda d: ds.model_based_estimate(d, seed=-1),
+        lambda d: ds.delay_force(d, float("nan")),
+        lambda d: ds.scale_force(d, -2.0),
+        lambda d: ds.synthetic_writing(words=0),
+    ],
+)
+def test_effects_refuse_bad_arguments_in_one_line(call: Any) -> None:
+    demo = ds.synthetic_contact_task(0, rate=200.0, strokes=1)
+    with pytest.raises(sr.DataError) as e:
+        call(demo)
+    assert "\n" not in str(e.value) and e.value.field

@@ -37,7 +37,7 @@ from numpy.typing import NDArray
 
 from .demonstration import Demonstration
 from .errors import DataError
-from .validate import real
+from .validate import SEED_MAX, array, integer, real
 
 __all__ = [
     "add_free_space_force",
@@ -110,11 +110,12 @@ def add_free_space_force(
     """
     t, p = demo.t, demo.p
     span = max(float(t[-1] - t[0]), 1e-12)
-    ramp = np.outer((t - t[0]) / span, np.asarray(drift, dtype=np.float64))
-    extra = np.asarray(bias, dtype=np.float64) + ramp
+    ramp = np.outer((t - t[0]) / span, array(drift, "drift", (3,)))
+    extra = array(bias, "bias", (3,)) + ramp
     if pose_gain is not None:
-        g = np.asarray(pose_gain, dtype=np.float64).reshape(3, 3)
+        g = array(pose_gain, "pose_gain", (3, 3))
         extra = extra + (p - p[0]) @ g.T
+    tool_mass = real(tool_mass, "tool_mass", lo=0.0)
     if tool_mass:
         # The tool's true acceleration: the pose's noise is not the sensor's (smoothed over 20 ms).
         w = max(1, round(0.02 / max(float(np.median(np.diff(t))), 1e-12)))
@@ -122,7 +123,7 @@ def add_free_space_force(
         pad = np.pad(p, ((w, w), (0, 0)), mode="edge")
         smooth = np.column_stack([np.convolve(pad[:, k], kernel, mode="same")[w:-w] for k in range(3)])
         a = np.gradient(np.gradient(smooth, t, axis=0), t, axis=0)
-        extra = extra + float(tool_mass) * a
+        extra = extra + tool_mass * a
     return _with(demo, f=demo.f + extra)
 
 
@@ -150,7 +151,7 @@ def guide_free_motion(
     inside = _contact_mask(demo)
     if not inside.any():
         raise DataError("demo: guide_free_motion needs truth contact_intervals", "truth")
-    level = float(fraction) * float(np.median(np.linalg.norm(f[inside], axis=1)))
+    level = real(fraction, "fraction", lo=0.0) * float(np.median(np.linalg.norm(f[inside], axis=1)))
     v = np.gradient(demo.p, demo.t, axis=0)
     sp = np.linalg.norm(v, axis=1)
     ref = float(np.percentile(sp[~inside], 90)) if speed is None else real(speed, "speed", positive=True)
@@ -165,6 +166,7 @@ def cut_to_contact(demo: Demonstration, margin: float = 0.0) -> Demonstration:
     iv = demo.truth.get("contact_intervals") or []
     if not iv:
         raise DataError("demo: cut_to_contact needs truth contact_intervals", "truth")
+    margin = real(margin, "margin", lo=0.0)
     a, b = float(iv[0][0]) + margin, float(iv[-1][1]) - margin
     sel = (demo.t >= a) & (demo.t <= b)
     if sel.sum() < 10:
@@ -204,7 +206,9 @@ def model_based_estimate(
     t = np.arange(demo.t[0], demo.t[-1], 1.0 / rate)
     p = np.column_stack([np.interp(t, demo.t, demo.p[:, k]) for k in range(3)])
     f = np.column_stack([np.interp(t, demo.t, demo.f[:, k]) for k in range(3)])
-    rng = np.random.default_rng(seed)
+    error = real(error, "error", lo=0.0)
+    noise = real(noise, "noise", lo=0.0)
+    rng = np.random.default_rng(integer(seed, "seed", lo=0, hi=SEED_MAX))
     phi = np.exp(-1.0 / (rate * tau))
     e = np.zeros((len(t), 3))
     e[0] = rng.normal(0.0, error, 3)
@@ -216,7 +220,8 @@ def model_based_estimate(
 
 def delay_force(demo: Demonstration, delay: float) -> Demonstration:
     """The force stream late by ``delay`` s against the pose (interpolated; held at the start)."""
-    f = np.column_stack([np.interp(demo.t - float(delay), demo.t, demo.f[:, k]) for k in range(3)])
+    delay = real(delay, "delay")
+    f = np.column_stack([np.interp(demo.t - delay, demo.t, demo.f[:, k]) for k in range(3)])
     return _with(demo, f=f)
 
 
@@ -269,7 +274,8 @@ def synthetic_writing(
         ``truth``: ``contact_intervals``, ``surface_normal`` (unit, out of the
         board), ``surface_point``, ``scenario = "writing"``.
     """
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(integer(seed, "seed", lo=0, hi=SEED_MAX))
+    words = integer(words, "words", lo=1, hi=1000)
     dt = 1.0 / real(rate, "rate", positive=True)
     n_hat = np.asarray(normal, dtype=np.float64)
     n_hat = n_hat / np.linalg.norm(n_hat)
