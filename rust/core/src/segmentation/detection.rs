@@ -236,6 +236,44 @@ fn quiet_guess(rec: &Recording, s: &AnalysisSettings) -> FreeSpaceForce {
     guess
 }
 
+/// One pass: the contacts above the free-space force `fs` (whose white
+/// noise is `noise`), with the force magnitude above it and each sample's
+/// off-surface mark (see [`SurfaceSplit`]).
+fn detect_once(
+    rec: &Recording,
+    fs: &FreeSpaceForce,
+    noise: f64,
+    dwell: usize,
+    s: &AnalysisSettings,
+) -> (Detection, Vec<f64>, Vec<Option<bool>>) {
+    let r = fs.residual(&rec.f);
+    let m = magnitude(&r);
+    let mut sorted = m.clone();
+    let scale = quantile(&mut sorted, 0.95);
+    let f_on = s
+        .f_on
+        .unwrap_or_else(|| (s.on_noise_sigmas * noise).max(s.on_scale_fraction * scale).max(1e-9));
+    let f_off = s.f_off.unwrap_or(s.off_fraction * f_on);
+    let raw = hysteresis_intervals(&m, f_on, f_off, dwell);
+    let SurfaceSplit {
+        contacts,
+        off,
+        surfaces,
+    } = split_off_surface(rec, &r, &raw, dwell, s);
+    let contacts: Vec<(usize, usize)> = contacts.into_iter().filter(|&c| !is_drag(rec, &r, c, s)).collect();
+    let det = Detection {
+        contacts,
+        raw,
+        free_space: fs.clone(),
+        f_on,
+        f_off,
+        noise,
+        scale,
+        surfaces,
+    };
+    (det, m, off)
+}
+
 /// Finds the contacts and the free-space force (module docs).
 pub fn detect(rec: &Recording, s: &AnalysisSettings) -> Detection {
     let n = rec.len();
@@ -250,31 +288,7 @@ pub fn detect(rec: &Recording, s: &AnalysisSettings) -> Detection {
     let mut noise = rec.force_noise;
     let mut last: Option<Detection> = None;
     for _ in 0..4 {
-        let r = fs.residual(&rec.f);
-        let m = magnitude(&r);
-        let mut sorted = m.clone();
-        let scale = quantile(&mut sorted, 0.95);
-        let f_on = s
-            .f_on
-            .unwrap_or_else(|| (s.on_noise_sigmas * noise).max(s.on_scale_fraction * scale).max(1e-9));
-        let f_off = s.f_off.unwrap_or(s.off_fraction * f_on);
-        let raw = hysteresis_intervals(&m, f_on, f_off, dwell);
-        let SurfaceSplit {
-            contacts,
-            off,
-            surfaces,
-        } = split_off_surface(rec, &r, &raw, dwell, s);
-        let contacts: Vec<(usize, usize)> = contacts.into_iter().filter(|&c| !is_drag(rec, &r, c, s)).collect();
-        let det = Detection {
-            contacts,
-            raw,
-            free_space: fs.clone(),
-            f_on,
-            f_off,
-            noise,
-            scale,
-            surfaces,
-        };
+        let (det, m, off) = detect_once(rec, &fs, noise, dwell, s);
         if !measured
             || last
                 .as_ref()
@@ -290,7 +304,7 @@ pub fn detect(rec: &Recording, s: &AnalysisSettings) -> Detection {
                 .for_each(|x| *x = false);
         }
         for (x, &mi) in free.iter_mut().zip(&m) {
-            *x &= mi < f_off;
+            *x &= mi < det.f_off;
         }
         // A free part lasts at least `free_margin`: the noise's dips of a
         // light contact's plateau under `f_off` are not free space.
@@ -319,25 +333,5 @@ pub fn detect(rec: &Recording, s: &AnalysisSettings) -> Detection {
         }
         last = Some(det);
     }
-    let r = fs.residual(&rec.f);
-    let m = magnitude(&r);
-    let mut sorted = m.clone();
-    let scale = quantile(&mut sorted, 0.95);
-    let f_on = s
-        .f_on
-        .unwrap_or_else(|| (s.on_noise_sigmas * noise).max(s.on_scale_fraction * scale).max(1e-9));
-    let f_off = s.f_off.unwrap_or(s.off_fraction * f_on);
-    let raw = hysteresis_intervals(&m, f_on, f_off, dwell);
-    let SurfaceSplit { contacts, surfaces, .. } = split_off_surface(rec, &r, &raw, dwell, s);
-    let contacts: Vec<(usize, usize)> = contacts.into_iter().filter(|&c| !is_drag(rec, &r, c, s)).collect();
-    Detection {
-        contacts,
-        raw,
-        free_space: fs,
-        f_on,
-        f_off,
-        noise,
-        scale,
-        surfaces,
-    }
+    detect_once(rec, &fs, noise, dwell, s).0
 }
