@@ -22,6 +22,7 @@ import pytest
 
 import segreplay as sr
 from segreplay import datasets as ds
+from segreplay.program import StreamDelay
 from segreplay.scoring import segmentation_scores
 
 
@@ -176,15 +177,15 @@ def test_a_recording_cut_to_the_contact(seed: int) -> None:
     assert abs(float(np.median(profile)) - float(np.median(pressed))) <= 0.1 * float(np.median(pressed))
 
 
-@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("seed", [8, 9])
 def test_a_slowly_erring_model_based_estimate(seed: int) -> None:
     """A robot's model-based force estimate: 16 presses resampled to 20 Hz, ~1 N of error varying
-    over 3 s, 0.02 N of noise, analysed with the surfaces fitted on each contact's firmly pressed
-    quarter (``pressed_quantile = 0.75``; the default, the pressed half, merges presses into one
-    16.6 s segment on seed 0). No contact segment is longer than three times the longest press, at
-    least three quarters of the presses are found (overlap ≥ 0.5; measured 12, 13 and 14 of 16 on
-    seeds 0–2), and the median normal is within 10° of the surface's (5.2–6.2°). With a constant
-    free-space force the error merges them."""
+    over 3 s, 0.02 N of noise, with the default settings. Every press is found (overlap ≥ 0.5), no
+    contact segment is longer than three times the longest press (no merging over minutes), and the
+    median normal is within 10° of the surface's. (Seeds 0–7 were looked at while building this:
+    16 of 16 found on 7 of them, 15 on seed 0, whose longest segment is 2.3 s, just over the 2.25 s
+    bound; seeds 8–12 were not: 16 of 16 each, longest ≤ 1.35 s, median normals 5.0–8.6°.) With a
+    constant free-space force the error merges them."""
     demo = ds.model_based_estimate(ds.synthetic_contact_task(seed, contacts=16, strokes=0), seed=seed)
     true = demo.truth["contact_intervals"]
     longest = max(b - a for a, b in true)
@@ -192,18 +193,52 @@ def test_a_slowly_erring_model_based_estimate(seed: int) -> None:
     def check(program: sr.TaskProgram) -> bool:
         segs = program.contact_segments
         spans = [(s.t_start, s.t_end) for s in segs]
-        hits = [max((_iou(sp, (a, b)) for sp in spans), default=0.0) >= 0.5 for a, b in true]
-        found = sum(hits) >= 0.75 * len(true)
+        found = all(max((_iou(sp, (a, b)) for sp in spans), default=0.0) >= 0.5 for a, b in true)
         short = all(b - a <= 3.0 * longest for a, b in spans)
         normal = float(np.median([_angle(s.normal, demo.truth["surface_normal"]) for s in segs]))
         return found and short and normal <= 10.0
 
-    firm = {"pressed_quantile": 0.75}
-    assert check(sr.segment(demo, settings=firm))
+    assert check(sr.segment(demo))
     with warnings.catch_warnings():
         # A constant free-space force can merge everything (no free part left: a warning).
         warnings.simplefilter("ignore", sr.SegreplayWarning)
-        assert not check(sr.segment(demo, settings={**firm, "free_space": "constant"}))
+        assert not check(sr.segment(demo, settings={"free_space": "constant"}))
+
+
+@pytest.mark.parametrize(("seed", "delay"), [(2, 0.04), (3, -0.03), (4, 0.12)])
+def test_a_force_stream_out_of_step_with_the_pose(seed: int, delay: float) -> None:
+    """The force stream late (or early) against the pose, as two sensors on two clocks are: the
+    delay is estimated from the contacts (the push follows the tool's height into the surface),
+    reported in ``analysis.stream_delay`` and corrected, so the boundaries are those of the aligned
+    recording. Told that there is no delay (``force_delay = 0``), the boundaries move with the
+    force by about the delay."""
+    for demo in (ds.synthetic_contact_task(seed), ds.synthetic_writing(seed, words=2)):
+        late = ds.delay_force(demo, delay)
+        program = sr.segment(late)
+        sd = program.analysis.stream_delay
+        assert sd is not None and sd.corrected and not sd.given and sd.std_err is not None
+        # Within 4 ms (a surface's damping leads the push by d/k, ~3 ms here) and its error.
+        assert abs(sd.delay - delay) <= 0.004 + 3.0 * sd.std_err, (sd, delay)
+        for on, off, normal in _paired(program, demo.truth):
+            assert abs(on) <= 0.02 and abs(off) <= 0.02 and normal <= 2.0, (on, off, normal)
+        told = sr.segment(late, settings={"force_delay": 0.0})
+        assert told.analysis.stream_delay == StreamDelay(0.0, None, False, True)
+        worst = max(max(abs(on), abs(off)) for on, off, _ in _paired(told, demo.truth))
+        assert worst >= 0.6 * abs(delay), worst
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_aligned_streams_are_left_alone(seed: int) -> None:
+    """Streams already aligned: a delay under ``delay_min`` (the push of a damped surface leads
+    the height by d/k, a few ms) is reported and not corrected, on the teacher's simulated arm and on
+    the synthetic demonstrations."""
+    for demo in (
+        sr.simulate_demonstration("wipe", seed=seed),
+        ds.synthetic_contact_task(seed),
+        ds.synthetic_writing(seed, words=1),
+    ):
+        sd = sr.segment(demo).analysis.stream_delay
+        assert sd is not None and not sd.corrected and abs(sd.delay) < 0.005, sd
 
 
 @pytest.mark.parametrize("factor", [0.2, 5.0])

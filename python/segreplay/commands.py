@@ -16,7 +16,7 @@ from .estimation import estimate_impedance
 from .execution import replay
 from .figures import plot_demonstration, plot_replay, plot_stiffness, plot_timeline, spans_of
 from .metrics import evaluate
-from .program import TaskProgram
+from .program import StreamDelay, TaskProgram
 from .progress import Stages
 from .replay_environment import DEFAULT_DAMPING, DEFAULT_FRICTION, DEFAULT_STIFFNESS
 from .scoring import segmentation_scores
@@ -134,10 +134,19 @@ def _analyze(args: argparse.Namespace) -> int:
     if report.resampled:
         done.append(f"resampled from {report.rate_in:.0f} Hz")
     done.append(f"free-space force: {program.analysis.bias_source}")
+    if (delay := program.analysis.stream_delay) is not None:
+        done.append(f"force delay: {_delay_note(delay)}")
     print(f"{args.output}: {len(kinds)} segments ({kinds.count('contact')} contact); " + "; ".join(done))
     if scores is not None:
         print(_table({"segmentation": scores}))
     return 0
+
+
+def _delay_note(d: StreamDelay) -> str:
+    """``+12.3 ± 0.4 ms, corrected`` (the stream delay of a program's analysis)."""
+    se = "" if d.std_err is None else f" ± {1e3 * d.std_err:.1f}"
+    what = "given" if d.given else ("corrected" if d.corrected else "not corrected")
+    return f"{1e3 * d.delay:+.1f}{se} ms, {what}"
 
 
 # ------------------------------------------------------------ replay

@@ -37,6 +37,7 @@ __all__ = [
     "Path",
     "Segment",
     "Source",
+    "StreamDelay",
     "TaskProgram",
     "schema",
 ]
@@ -205,6 +206,21 @@ def _pair(v: Any) -> tuple[float, float]:
 
 
 @dataclass(frozen=True)
+class StreamDelay:
+    """The delay of the force stream behind the pose stream, s (positive: the force is late).
+
+    ``std_err`` is its standard error, s (``None``: given, or not identified by the
+    recording); ``corrected`` whether the force was moved by it before the analysis;
+    ``given`` whether it was given (the ``force_delay`` setting) rather than estimated.
+    """
+
+    delay: float
+    std_err: float | None
+    corrected: bool
+    given: bool
+
+
+@dataclass(frozen=True)
 class AnalysisParameters:
     """The parameters the segmentation used, as resolved from the data (thresholds in N, times in s).
 
@@ -226,11 +242,21 @@ class AnalysisParameters:
     bias_source: str | None = None
     bias_drift: tuple[float, float, float] | None = None
     settings: dict[str, Any] | None = None
+    stream_delay: StreamDelay | None = None
 
     @classmethod
     def _view(cls, d: dict[str, Any]) -> AnalysisParameters:
         drift = None if d.get("bias_drift") is None else _triple(d["bias_drift"])
-        return cls(**{**_known(cls, d), "force_bias": _triple(d["force_bias"]), "bias_drift": drift})
+        sd = d.get("stream_delay")
+        delay = None if sd is None else StreamDelay(**_known(StreamDelay, sd))
+        return cls(
+            **{
+                **_known(cls, d),
+                "force_bias": _triple(d["force_bias"]),
+                "bias_drift": drift,
+                "stream_delay": delay,
+            }
+        )
 
 
 @dataclass(frozen=True)

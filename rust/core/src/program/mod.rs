@@ -12,5 +12,5 @@ pub mod validate;
 
 pub use types::{
     AnalysisParams, BiasSource, ContactData, ExitCondition, ForceProfile, Path, Segment, SegmentKind, Source,
-    TaskProgram, MODELS,
+    StreamDelay, TaskProgram, MODELS,
 };

@@ -219,6 +219,27 @@ pub struct AnalysisParams {
     /// Every analysis setting used (`segreplay schema settings`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settings: Option<crate::segmentation::AnalysisSettings>,
+    /// The delay of the force stream behind the pose stream (absent: no
+    /// contact to estimate it from).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stream_delay: Option<StreamDelay>,
+}
+
+/// The delay of the force stream behind the pose stream
+/// (`analysis.stream_delay`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StreamDelay {
+    /// The delay, s (positive: the force is late).
+    pub delay: f64,
+    /// Its standard error, s (≥ 0; `null`: given, or not identified by the
+    /// recording).
+    #[schemars(range(min = 0.0))]
+    pub std_err: Option<f64>,
+    /// Whether the force was moved by `delay` before the analysis.
+    pub corrected: bool,
+    /// Whether the delay was given (`force_delay`) rather than estimated.
+    pub given: bool,
 }
 
 /// Where the removed free-space force came from (`analysis.bias_source`).

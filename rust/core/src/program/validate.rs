@@ -255,6 +255,12 @@ impl TaskProgram {
         for x in a.force_bias {
             finite("analysis.force_bias", x)?;
         }
+        if let Some(d) = &a.stream_delay {
+            finite("analysis.stream_delay.delay", d.delay)?;
+            if let Some(se) = d.std_err {
+                nonneg("analysis.stream_delay.std_err", se)?;
+            }
+        }
         if !MODELS.contains(&a.model.as_str()) {
             return Err(bad(
                 "analysis.model",

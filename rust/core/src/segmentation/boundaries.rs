@@ -19,8 +19,8 @@
 use super::detection::{quantile, surface_tolerance, Detection};
 use super::recording::Recording;
 use super::settings::AnalysisSettings;
-use super::surface::fit_surface;
-use super::vec::{dot, norm, unit};
+use super::surface::{fit_surface, pressed_samples};
+use super::vec::{dot, unit};
 
 fn mad(x: &mut [f64]) -> f64 {
     let m = quantile(x, 0.5);
@@ -93,9 +93,7 @@ pub fn refine(rec: &Recording, r: &[[f64; 3]], det: &Detection, s: &AnalysisSett
             cum.push(cum.last().copied().unwrap_or(0.0) + x);
         }
         // The surface of the contact's firmly pressed samples: the walk stops off it.
-        let mut mags: Vec<f64> = (a..=b).map(|i| norm(&r[i])).collect();
-        let firm = quantile(&mut mags, s.pressed_quantile);
-        let pressed: Vec<usize> = (a..=b).filter(|&i| norm(&r[i]) >= firm).collect();
+        let pressed = pressed_samples(r, a, b, s);
         let fit = fit_surface(rec, r, &pressed, s);
         let on_surface = |i: usize| {
             fit.as_ref().is_none_or(|f| {

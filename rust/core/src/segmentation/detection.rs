@@ -19,7 +19,7 @@
 use super::free_space::{BiasSource, FreeSpaceForce};
 use super::recording::{white_noise, Recording};
 use super::settings::{AnalysisSettings, FreeSpaceModel};
-use super::surface::{fit_surface, SurfaceFit};
+use super::surface::{fit_surface, pressed_samples, SurfaceFit};
 use super::vec::{dot, norm};
 
 /// `q`-quantile (0..1) of `v` (by selection; `v` is reordered); NaN if empty.
@@ -147,9 +147,7 @@ fn split_off_surface(
     let mut out = Vec::new();
     let mut surfaces = Vec::new();
     for (k, &(a, b)) in contacts.iter().enumerate() {
-        let mut mags: Vec<f64> = (a..=b).map(|i| norm(&r[i])).collect();
-        let firm = quantile(&mut mags, s.pressed_quantile);
-        let pressed: Vec<usize> = (a..=b).filter(|&i| norm(&r[i]) >= firm).collect();
+        let pressed = pressed_samples(r, a, b, s);
         let Some(fit) = fit_surface(rec, r, &pressed, s) else {
             out.push((a, b));
             continue;
@@ -255,11 +253,23 @@ fn detect_once(
         .unwrap_or_else(|| (s.on_noise_sigmas * noise).max(s.on_scale_fraction * scale).max(1e-9));
     let f_off = s.f_off.unwrap_or(s.off_fraction * f_on);
     let raw = hysteresis_intervals(&m, f_on, f_off, dwell);
+    // Each piece against its own surface again: a contact that merged
+    // several presses (a slowly erring force estimate) spans a wide
+    // surface, and a lift tolerance to match; its pieces do not.
+    let mut split = split_off_surface(rec, &r, &raw, dwell, s);
+    for _ in 0..2 {
+        let again = split_off_surface(rec, &r, &split.contacts, dwell, s);
+        let done = again.contacts == split.contacts;
+        split = again;
+        if done {
+            break;
+        }
+    }
     let SurfaceSplit {
         contacts,
         off,
         surfaces,
-    } = split_off_surface(rec, &r, &raw, dwell, s);
+    } = split;
     let contacts: Vec<(usize, usize)> = contacts.into_iter().filter(|&c| !is_drag(rec, &r, c, s)).collect();
     let det = Detection {
         contacts,

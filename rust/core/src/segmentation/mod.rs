@@ -4,7 +4,9 @@
 //! 1. [`estimate_impedance`]: the per-window stiffness `K` (and the position
 //!    noise), then the [`Recording`] every step reads.
 //! 2. [`detect`]: the free-space force ([`FreeSpaceForce`]: bias, drift,
-//!    measured or none) and the contacts above it, on a surface.
+//!    measured or none) and the contacts above it, on a surface; the force
+//!    stream's delay behind the pose ([`delay`]), and when it is
+//!    significant, steps 1–2 again on the force moved by it.
 //! 3. [`refine`]: each contact's onset and release at the local change of
 //!    the force; contacts closer than `bounce_gap` are one.
 //! 4. [`PartCtx::parts`]: each contact cut where its set of constrained
@@ -19,6 +21,7 @@ pub mod boundaries;
 pub mod build;
 pub mod constraint;
 pub mod coplanar;
+pub mod delay;
 pub mod detection;
 pub mod free_space;
 pub mod parts;
@@ -41,8 +44,10 @@ pub use settings::{AnalysisSettings, FreeSpaceModel};
 
 use crate::error::Result;
 use crate::estimation::impedance::{estimate_impedance, ImpedanceEstimate, Model};
+use crate::estimation::savgol::check_uniform;
 use crate::program::{AnalysisParams, Segment, Source, TaskProgram};
 use build::{contact_segment, free_segment, set_exits};
+use delay::{decide_delay, estimate_delay, shift_force};
 use detection::{magnitude, merge_gaps, quantile};
 use pooled::{PoolInput, PoolSettings};
 use windows::{count, window_svds};
@@ -90,12 +95,41 @@ fn mask(n: usize, spans: &[(usize, usize)]) -> Vec<bool> {
 /// [`segment`] and the per-sample [`Analysis`] behind it.
 pub fn analyze(t: &[f64], p: &[f64], f: &[f64], s: &AnalysisSettings) -> Result<(TaskProgram, Analysis)> {
     s.check()?;
-    // 1. The estimate and the recording.
+    // The streams' delay: given, or estimated on a first analysis and, when
+    // significant, the whole analysis again on the force moved by it.
+    let dt = || check_uniform(t, s.impedance.uniform_rtol);
+    let (mut program, analysis, estimate) = match s.force_delay {
+        Some(d) if d != 0.0 => analyze_once(t, p, &shift_force(f, dt()?, d), s, false)?,
+        Some(_) => analyze_once(t, p, f, s, false)?,
+        None => analyze_once(t, p, f, s, true)?,
+    };
+    let decided = decide_delay(estimate, s);
+    if let Some(d) = decided.filter(|d| d.corrected && !d.given) {
+        let (mut program, analysis, _) = analyze_once(t, p, &shift_force(f, dt()?, d.delay), s, false)?;
+        program.analysis.stream_delay = Some(d);
+        return Ok((program, analysis));
+    }
+    program.analysis.stream_delay = decided;
+    Ok((program, analysis))
+}
+
+/// One analysis of `(t, p, f)` as given, and (with `with_delay`) the
+/// streams' delay estimated on its single-surface contact parts
+/// ([`estimate_delay`]).
+#[allow(clippy::type_complexity)]
+fn analyze_once(
+    t: &[f64],
+    p: &[f64],
+    f: &[f64],
+    s: &AnalysisSettings,
+    with_delay: bool,
+) -> Result<(TaskProgram, Analysis, Option<(f64, Option<f64>)>)> {
+    // 1.–2. The estimate, the recording and its contacts.
     let est = estimate_impedance(t, p, f, None, &s.impedance)?;
     let rec = Recording::new(t, p, f, est.dt, est.noise_std, s)?;
-    let n = rec.len();
-    // 2.–3. Contacts and their boundaries.
     let det = detect(&rec, s);
+    let n = rec.len();
+    // 3. Contact boundaries.
     let r = det.free_space.residual(&rec.f);
     let contacts: Vec<(usize, usize)> = merge_gaps(&refine(&rec, &r, &det, s), rec.samples(s.bounce_gap, 1))
         .into_iter()
@@ -150,6 +184,18 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], s: &AnalysisSettings) -> Result<
             part.constraint = c;
         }
     }
+    // The streams' delay, on the parts against one surface.
+    let planar: Vec<((usize, usize), [f64; 3])> = parts
+        .iter()
+        .flatten()
+        .filter(|x| x.constraint.directions.len() == 1)
+        .map(|x| ((x.start, x.end), x.constraint.directions[0]))
+        .collect();
+    let delay = if with_delay {
+        estimate_delay(&rec, &r, &planar, s)
+    } else {
+        None
+    };
     // 6. The program.
     let step = ((1.0 / (s.path_rate * rec.dt)).round() as usize).max(1);
     let mut segments: Vec<Segment> = Vec::new();
@@ -226,10 +272,11 @@ pub fn analyze(t: &[f64], p: &[f64], f: &[f64], s: &AnalysisSettings) -> Result<
             bias_source: Some(det.free_space.source),
             bias_drift: Some(det.free_space.drift),
             settings: Some(s.clone()),
+            stream_delay: None,
         },
         source: Source::default(),
         start_pose: rec.p[0],
     };
     program.validate()?;
-    Ok((program, analysis))
+    Ok((program, analysis, delay))
 }

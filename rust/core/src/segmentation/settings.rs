@@ -93,14 +93,16 @@ pub struct AnalysisSettings {
     /// departure. Default 0.2.
     pub surface_lift_fraction: f64,
     /// Whether the tool left a contact's surface is judged against the
-    /// surface of its firmly pressed samples: those whose force is at least
-    /// this quantile of the contact's (a stretch of free space merged into
-    /// it by a slowly erring force stays out of the fit); the boundary walk
-    /// stops off the same surface. Default 0.5 (the pressed half: a higher
-    /// quantile keeps a slowly erring model-based estimate's free stretches
-    /// out, but a straight stroke's or a curved part's top quarter pins its
-    /// plane less well).
-    pub pressed_quantile: f64,
+    /// surface of its firmly pressed samples: those whose force along the
+    /// contact's mean push is at least this fraction of the contact's firm
+    /// force (its 95th percentile along the push). A
+    /// fraction of the firm force, not a quantile of the contact's samples:
+    /// when a slowly erring force estimate merges free stretches into a
+    /// contact, they can be most of its samples, but they stay far below
+    /// its presses and out of the fit. The boundary walk stops off the same
+    /// surface. Default 0.5 (the push's upper half: a light touch's own
+    /// samples still pin the plane).
+    pub pressed_fraction: f64,
 
     // ---- boundaries
     /// Boundaries go to where the force along the contact's push leaves the
@@ -178,6 +180,21 @@ pub struct AnalysisSettings {
     pub new_surface_deg: f64,
     /// Rate of the stored paths and force profiles, Hz. Default 100.
     pub path_rate: f64,
+
+    // ---- stream alignment (`segmentation::delay`)
+    /// A known delay of the force stream behind the pose stream, s
+    /// (positive: the force is late); corrected as given. `None` estimates
+    /// it from the contacts.
+    pub force_delay: Option<f64>,
+    /// The delay is searched within ± this, s. Default 0.25 (a quarter of a
+    /// second: two sensors' clocks or buffers, not a re-timed file).
+    pub delay_max: f64,
+    /// An estimated delay is corrected only when it is at least this, s
+    /// (and `significance_sigmas` standard errors). Default 0.005: a
+    /// surface's damping makes the push lead the height by d/k, a few ms
+    /// (50 N·s/m on 20 kN/m: 2.5 ms), and a shorter delay moves the
+    /// boundaries by less than their own resolution.
+    pub delay_min: f64,
 }
 
 impl Default for AnalysisSettings {
@@ -201,7 +218,7 @@ impl Default for AnalysisSettings {
             surface_band_factor: 3.0,
             surface_band_noise_sigmas: 6.0,
             surface_lift_fraction: 0.2,
-            pressed_quantile: 0.5,
+            pressed_fraction: 0.5,
             onset_sigmas: 4.0,
             onset_wander_factor: 3.0,
             onset_reference: 0.3,
@@ -222,6 +239,9 @@ impl Default for AnalysisSettings {
             normal_tolerance_deg: 5.0,
             new_surface_deg: 15.0,
             path_rate: 100.0,
+            force_delay: None,
+            delay_max: 0.25,
+            delay_min: 0.005,
         }
     }
 }
@@ -251,11 +271,13 @@ impl AnalysisSettings {
             ("max_smoothing", s.max_smoothing),
             ("slide_speed_min", s.slide_speed_min),
             ("on_noise_sigmas", s.on_noise_sigmas),
+            ("delay_min", s.delay_min),
         ] {
             check(name, v, v >= 0.0, "finite and >= 0")?;
         }
         for (name, v) in [
             ("path_rate", s.path_rate),
+            ("delay_max", s.delay_max),
             ("baseline_window", s.baseline_window),
             ("quiet_block", s.quiet_block),
             ("baseline_edge", s.baseline_edge),
@@ -281,9 +303,17 @@ impl AnalysisSettings {
             ("surface_lift_fraction", s.surface_lift_fraction),
             ("drag_share", s.drag_share),
             ("drag_alignment", s.drag_alignment),
-            ("pressed_quantile", s.pressed_quantile),
+            ("pressed_fraction", s.pressed_fraction),
         ] {
             check(name, v, v > 0.0 && v < 1.0, "in (0, 1)")?;
+        }
+        if let Some(v) = s.force_delay {
+            check(
+                "force_delay",
+                v,
+                v.abs() <= s.delay_max,
+                "finite and within ± delay_max",
+            )?;
         }
         if let Some(v) = s.f_on {
             check("f_on", v, v > 0.0, "finite and > 0")?;

@@ -129,6 +129,21 @@ pub fn correlation_length(x: &[f64], floor: usize) -> usize {
     lag.clamp(floor.max(1), cap)
 }
 
+/// The firmly pressed samples of contact `a..=b`: the force above the free
+/// space, along the contact's mean push, at least `pressed_fraction` of its
+/// 95th percentile ([`AnalysisSettings::pressed_fraction`]). Along the push,
+/// not its magnitude: a force estimate's error across the push (often as
+/// large as its error along it) does not make a lifted tool look pressed.
+pub fn pressed_samples(r: &[[f64; 3]], a: usize, b: usize, s: &AnalysisSettings) -> Vec<usize> {
+    let push = unit(&sum_rows(r[a..=b].iter().copied()));
+    if !push.iter().all(|x| x.is_finite()) || norm(&push) == 0.0 {
+        return Vec::new();
+    }
+    let mut along: Vec<f64> = r[a..=b].iter().map(|x| dot(x, &push)).collect();
+    let firm = s.pressed_fraction * quantile(&mut along, 0.95);
+    (a..=b).filter(|&i| dot(&r[i], &push) >= firm).collect()
+}
+
 /// The surface under samples `idx` (module docs); `r` the force with the
 /// free-space force removed. `None` with fewer than ten samples or no push.
 pub fn fit_surface(rec: &Recording, r: &[[f64; 3]], idx: &[usize], s: &AnalysisSettings) -> Option<SurfaceFit> {
