@@ -210,13 +210,14 @@ pub fn estimate_impedance(
     // Savitzky–Golay: smoothed position, velocity, acceleration; smoothed force.
     let min_half = cfg.derivative_order / 2 + 1;
     let half = ((cfg.derivative_window / dt / 2.0).round() as usize).max(min_half);
-    if 2 * half + 1 > n {
+    // `half > (n − 1) / 2` is `2 half + 1 > n` without overflow (a window of 1e300 s).
+    if half > n.saturating_sub(1) / 2 {
         return Err(CoreError::data(
             "t",
             None,
             format!(
                 "{n} samples are fewer than the {}-sample derivative filter",
-                2 * half + 1
+                half.saturating_mul(2).saturating_add(1)
             ),
         ));
     }

@@ -102,9 +102,10 @@ impl<'a> Recording<'a> {
         self.t.is_empty()
     }
 
-    /// Samples in `secs` seconds (at least `min`).
+    /// Samples in `secs` seconds (at least `min`; a duration longer than
+    /// the recording is the recording).
     pub fn samples(&self, secs: f64, min: usize) -> usize {
-        ((secs / self.dt).round() as usize).max(min)
+        ((secs / self.dt).round() as usize).min(self.len()).max(min)
     }
 
     /// The position noise σ along the unit direction `d`, m.
