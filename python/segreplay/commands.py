@@ -225,7 +225,7 @@ def register_demo(sub: Any) -> None:
     p.add_argument("-o", "--output", default="segreplay-demo", metavar="DIR", help="output directory")
     p.add_argument(
         "--scenario",
-        choices=("wipe", "tilted", "wall", "edge"),
+        choices=("wipe", "tilted", "wall", "edge", "curved"),
         default="wipe",
         help="the demonstrated task (default wipe: planar2 on a table)",
     )
@@ -250,7 +250,11 @@ def _demo(args: argparse.Namespace) -> int:
             scores = segmentation_scores(program, demo.truth)
             program.save(out / "program.json")
         env = Environment.from_dict(
-            {"surfaces": [{k: s[k] for k in _ENV_KEYS} for s in demo.truth["surfaces"]]}
+            {
+                "surfaces": [
+                    {k: v for k, v in s.items() if k not in _TRUTH_ONLY} for s in demo.truth["surfaces"]
+                ]
+            }
         ).to_dict()
         arm = str(demo.truth.get("arm", "planar2"))
         with bar.stage("replaying"):
@@ -269,4 +273,5 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
-_ENV_KEYS = ("shape", "point", "normal", "stiffness", "damping", "friction")
+#: The keys of a truth surface that are not environment-JSON keys.
+_TRUTH_ONLY = ("pressed", "contact_intervals")

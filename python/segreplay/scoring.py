@@ -45,10 +45,16 @@ def _unit(v: Any, field: str) -> NDArray[np.float64]:
 
 
 def truth_normals(truth: Mapping[str, Any]) -> list[NDArray[np.float64]]:
-    """The true surface normals: every ``surfaces[i].normal`` if given, else ``surface_normal``."""
+    """The true surface normals: every ``surfaces[i].normal`` if given, else ``surface_normal``
+    (a curved surface, which has no one normal: ``surface_normal``, its mean over the contact)."""
     surfaces = truth.get("surfaces")
     if isinstance(surfaces, list) and surfaces:
-        return [_unit(s["normal"], f"surfaces[{i}].normal") for i, s in enumerate(surfaces)]
+        return [
+            _unit(s["normal"], f"surfaces[{i}].normal")
+            if "normal" in s
+            else _unit(truth.get("surface_normal"), "surface_normal")
+            for i, s in enumerate(surfaces)
+        ]
     if "surface_normal" not in truth:
         raise DataError("truth: no surface_normal", "truth.surface_normal")
     return [_unit(truth["surface_normal"], "surface_normal")]

@@ -43,11 +43,14 @@ __all__ = [
     "DEFAULTS",
     "Arm",
     "Controller",
+    "Cylinder",
     "Environment",
     "Motor",
     "Plane",
     "Sensors",
     "SimResult",
+    "Sphere",
+    "Surface",
     "run",
     "tip_position",
 ]
@@ -143,6 +146,44 @@ class Plane:
     shape: Literal["plane"] = "plane"
 
 
+@dataclass(frozen=True)
+class Sphere:
+    """A compliant sphere of ``radius`` (m) about ``center`` (m): ``side
+    "outside"`` a ball, ``"inside"`` a bowl (the tool inside the radius);
+    ``stiffness``, ``damping`` and ``friction`` as :class:`Plane`'s. Its
+    fields are the keys of a ``"shape": "sphere"`` surface in the environment JSON."""
+
+    center: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    radius: float = 0.1
+    side: Literal["outside", "inside"] = "outside"
+    stiffness: float = _TABLE["stiffness"]
+    damping: float = _TABLE["damping"]
+    friction: float = _TABLE["friction"]
+    shape: Literal["sphere"] = "sphere"
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    """A compliant infinite cylinder of ``radius`` (m) about the line through
+    ``center`` along the unit ``axis``: ``side "outside"`` a rod or a pipe's
+    outer wall, ``"inside"`` the inside of a pipe; ``stiffness``, ``damping``
+    and ``friction`` as :class:`Plane`'s. Its fields are the keys of a
+    ``"shape": "cylinder"`` surface in the environment JSON."""
+
+    center: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    axis: tuple[float, float, float] = (0.0, 1.0, 0.0)
+    radius: float = 0.1
+    side: Literal["outside", "inside"] = "outside"
+    stiffness: float = _TABLE["stiffness"]
+    damping: float = _TABLE["damping"]
+    friction: float = _TABLE["friction"]
+    shape: Literal["cylinder"] = "cylinder"
+
+
+#: Any surface of an :class:`Environment`.
+Surface = Plane | Sphere | Cylinder
+
+
 def _parse(doc: Any, what: str = "environment") -> _core.Environment:
     try:
         text = json.dumps(doc, allow_nan=False)
@@ -153,11 +194,22 @@ def _parse(doc: Any, what: str = "environment") -> _core.Environment:
     return _core.Environment.from_json(text)
 
 
-def _views(core: _core.Environment) -> tuple[Plane, ...]:
+def _view(s: dict[str, Any]) -> Surface:
+    """The typed view of one surface of the core's JSON form."""
+    args: dict[str, Any] = dict(s)
+    args.update({k: tuple(s[k]) for k in ("point", "normal", "center", "axis") if k in s})
+    kinds: dict[str, type[Plane] | type[Sphere] | type[Cylinder]] = {
+        "plane": Plane,
+        "sphere": Sphere,
+        "cylinder": Cylinder,
+    }
+    view: Surface = kinds[s["shape"]](**args)
+    return view
+
+
+def _views(core: _core.Environment) -> tuple[Surface, ...]:
     doc = json.loads(core.to_json())
-    return tuple(
-        Plane(**{**s, "point": tuple(s["point"]), "normal": tuple(s["normal"])}) for s in doc["surfaces"]
-    )
+    return tuple(_view(s) for s in doc["surfaces"])
 
 
 @dataclass(frozen=True)
@@ -169,14 +221,14 @@ class Environment:
     what the core parsed (normals are normalised; a bad surface raises
     :class:`~segreplay.errors.DataError` naming ``surfaces[i].field``)."""
 
-    surfaces: tuple[Plane, ...] = (Plane(),)
+    surfaces: tuple[Surface, ...] = (Plane(),)
     _env: _core.Environment = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.surfaces, tuple | list) or not all(
-            isinstance(s, Plane) for s in self.surfaces
+            isinstance(s, Plane | Sphere | Cylinder) for s in self.surfaces
         ):
-            raise DataError("surfaces: expected a tuple of Plane", "surfaces")
+            raise DataError("surfaces: expected a tuple of Plane, Sphere or Cylinder", "surfaces")
         core = _parse({"surfaces": [dataclasses.asdict(s) for s in self.surfaces]})
         object.__setattr__(self, "_env", core)
         object.__setattr__(self, "surfaces", _views(core))

@@ -15,6 +15,9 @@ wall      spatial3  a wall ``x = 0.55`` (normal −x), wiping along y; the table
                     is in the scene but not touched
 edge      spatial3  the table and a wall ``x = 0.50``: pressing into both while
                     wiping along the edge
+curved    planar2   the outside of a cylinder along y (radius 0.15 m, its top
+                    at ``(0.40, 0, 0)``): wiping across its side, the normal
+                    turning with the wipe (``truth["surface_normals"]``)
 ========  ========  ===========================================================
 """
 
@@ -36,9 +39,9 @@ from .validate import real, vector
 
 __all__ = ["SCENARIOS", "TeacherRun", "simulate_demonstration", "simulate_teacher"]
 
-Scenario = Literal["wipe", "tilted", "wall", "edge"]
+Scenario = Literal["wipe", "tilted", "wall", "edge", "curved"]
 #: The scenario names.
-SCENARIOS: tuple[str, ...] = ("wipe", "tilted", "wall", "edge")
+SCENARIOS: tuple[str, ...] = ("wipe", "tilted", "wall", "edge", "curved")
 #: Default sensor noise: force σ (N), position σ (m), force bias (N), encoder σ
 #: (rad), joint-torque σ (N·m).
 DEFAULT_NOISE: dict[str, Any] = {
@@ -101,6 +104,11 @@ def _surfaces(scenario: str, env: Any) -> list[tuple[list[float], list[float], f
         if s.get("shape", "plane") != "plane":
             raise DataError(f"{field}.shape: only 'plane' is supported, got {s['shape']!r}", f"{field}.shape")
         base = defaults[i] if i < len(defaults) else _core.teacher_surfaces("wipe")[0]
+        if base.get("shape") != "plane":
+            raise DataError(
+                f"{field}: the {scenario} scenario's {base.get('shape')} cannot be replaced (only planes)",
+                field,
+            )
         if i >= len(defaults) and not {"point", "normal"} <= set(s):
             raise DataError(f"{field}: an extra surface needs 'point' and 'normal'", field)
         merged = {**base, **s}
@@ -196,7 +204,7 @@ def simulate_demonstration(
 
     Parameters
     ----------
-    scenario : {"wipe", "tilted", "wall", "edge"}
+    scenario : {"wipe", "tilted", "wall", "edge", "curved"}
         The scene (module docs); ``"wipe"`` is the embedded default.
     seed : int
         Varies the person's pace, strokes, wobble and push profile; the result
@@ -221,8 +229,11 @@ def simulate_demonstration(
         (``[[t_first, t_last], ...]`` s, the first and last samples with
         penetration > 0, one per contact), ``surface_normal``,
         ``surface_point``, ``stiffness``, ``damping``, ``friction`` (of the
-        first pressed surface), ``constrained_directions`` (the pressed
-        normals), ``surfaces`` (every surface with its own
+        first pressed surface; a curved one's ``surface_normal`` is its mean
+        normal over the contact and ``surface_point`` its centre, and
+        ``surface_normals`` ``[[nx, ny, nz], ...]`` its unit normal at the point
+        closest to the true tip, per sample), ``constrained_directions`` (the
+        pressed normals), ``surfaces`` (every surface with its own
         ``contact_intervals`` and ``pressed``), ``phases``, ``noise``,
         ``scenario``, ``seed``, ``arm``, ``rate``.
 

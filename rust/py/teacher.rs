@@ -4,7 +4,7 @@ use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use segreplay::sim::teacher::{run_teacher, Scenario, TeacherConfig, TeacherRun, Truth};
-use segreplay::sim::{Environment, Surface};
+use segreplay::sim::{environment_format, Environment, Surface};
 
 use crate::conv::ints::int_arg;
 use crate::conv::{flatten, to_numpy, IntoPyResult};
@@ -12,22 +12,12 @@ use crate::conv::{flatten, to_numpy, IntoPyResult};
 /// One plane as `(point, normal, stiffness, damping, friction)`.
 type PlaneArgs = ([f64; 3], [f64; 3], f64, f64, f64);
 
+/// One surface as its environment-JSON dict (the core's own serde form).
 fn surface_dict<'py>(py: Python<'py>, s: &Surface) -> PyResult<Bound<'py, PyDict>> {
-    let Surface::Plane {
-        point,
-        normal,
-        stiffness,
-        damping,
-        friction,
-    } = s;
-    let d = PyDict::new(py);
-    d.set_item("shape", "plane")?;
-    d.set_item("point", point.as_slice().to_vec())?;
-    d.set_item("normal", normal.as_slice().to_vec())?;
-    d.set_item("stiffness", *stiffness)?;
-    d.set_item("damping", *damping)?;
-    d.set_item("friction", *friction)?;
-    Ok(d)
+    let env = Environment { surfaces: vec![*s] };
+    let text = environment_format::to_json(&env).py(py)?;
+    let doc = py.import("json")?.call_method1("loads", (text,))?;
+    Ok(doc.get_item("surfaces")?.get_item(0)?.cast_into::<PyDict>()?)
 }
 
 fn intervals(v: &[[f64; 2]]) -> Vec<Vec<f64>> {
@@ -44,8 +34,15 @@ fn truth_dict<'py>(py: Python<'py>, truth: &Truth, config: &TeacherConfig) -> Py
     d.set_item("rate", 1.0 / truth.dt)?;
     d.set_item("contact_intervals", intervals(&truth.contact_intervals))?;
     let primary = surface_dict(py, truth.primary())?;
-    for key in ["normal", "point"] {
-        d.set_item(format!("surface_{key}"), primary.get_item(key)?)?;
+    // A curved surface: its mean normal over the contact and its centre.
+    d.set_item("surface_normal", truth.mean_normal().to_vec())?;
+    let point = primary.get_item("point").or_else(|_| primary.get_item("center"))?;
+    d.set_item("surface_point", point)?;
+    if let Some(normals) = &truth.surface_normals {
+        d.set_item(
+            "surface_normals",
+            normals.iter().map(|n| n.to_vec()).collect::<Vec<_>>(),
+        )?;
     }
     for key in ["stiffness", "damping", "friction"] {
         d.set_item(key, primary.get_item(key)?)?;
@@ -57,7 +54,12 @@ fn truth_dict<'py>(py: Python<'py>, truth: &Truth, config: &TeacherConfig) -> Py
         sd.set_item("pressed", st.pressed)?;
         sd.set_item("contact_intervals", intervals(&st.contact_intervals))?;
         if st.pressed {
-            constrained.push(sd.get_item("normal")?);
+            let n = st.surface.normal_at(&nalgebra::Vector3::zeros());
+            constrained.push(if st.surface.curved() {
+                truth.mean_normal().to_vec()
+            } else {
+                n.as_slice().to_vec()
+            });
         }
         surfaces.append(sd)?;
     }

@@ -242,7 +242,9 @@ fn environment_files_are_read_strictly() {
     use segreplay::sim::environment_format as env;
     let ok = env::from_json(r#"{"surfaces": [{"point": [0, 0, 0.02], "normal": [0, 0, 1.0000001]}]}"#).unwrap();
     assert_eq!(ok.surfaces.len(), 1);
-    let segreplay::sim::Surface::Plane { normal, stiffness, .. } = ok.surfaces[0];
+    let segreplay::sim::Surface::Plane { normal, stiffness, .. } = ok.surfaces[0] else {
+        panic!("a plane")
+    };
     assert_eq!(
         (normal.norm(), stiffness),
         (1.0, segreplay::sim::environment::TABLE_STIFFNESS)

@@ -36,7 +36,9 @@ fn wall_and_edge_are_one_contact_with_the_true_constraint() {
                 .iter()
                 .filter(|s| s.pressed)
                 .map(|s| {
-                    let Surface::Plane { normal, .. } = s.surface;
+                    let Surface::Plane { normal, .. } = s.surface else {
+                        panic!("{what}: a plane")
+                    };
                     [normal.x, normal.y, normal.z]
                 })
                 .collect();

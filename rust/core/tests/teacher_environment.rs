@@ -9,7 +9,9 @@ use segreplay::sim::{Environment, Surface};
 use segreplay::CoreError;
 
 fn table(z: f64, normal: Vector3<f64>, stiffness: f64) -> Environment {
-    let Surface::Plane { damping, friction, .. } = Surface::table();
+    let Surface::Plane { damping, friction, .. } = Surface::table() else {
+        unreachable!("the table is a plane")
+    };
     Environment {
         surfaces: vec![Surface::Plane {
             point: Vector3::new(0.4, 0.0, z),
@@ -40,7 +42,9 @@ fn a_moved_table_is_still_found_and_pressed() {
         let run = run_teacher(&config).unwrap();
         assert_eq!(run.truth.contact_intervals.len(), 1);
         assert_eq!(run.truth.primary(), &env.surfaces[0]);
-        let Surface::Plane { point, normal, .. } = env.surfaces[0];
+        let Surface::Plane { point, normal, .. } = env.surfaces[0] else {
+            panic!("a plane")
+        };
         let i = run
             .t
             .iter()

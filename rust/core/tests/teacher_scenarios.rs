@@ -8,7 +8,9 @@ use segreplay::sim::teacher::{run_teacher, Scenario, TeacherConfig, TILT_DEG};
 use segreplay::sim::Surface;
 
 fn normal(s: &Surface) -> Vector3<f64> {
-    let Surface::Plane { normal, .. } = s;
+    let Surface::Plane { normal, .. } = s else {
+        panic!("a plane scenario: {s:?}")
+    };
     *normal
 }
 

@@ -1,7 +1,10 @@
 //! The compliant contact law between the tool tip (a point) and one
 //! [`Surface`], with its stick–slip friction state.
 //!
-//! Normal: penetration `δ = max(0, −n·(x − p))`, rate `δ̇ = −n·ẋ`, and a
+//! Normal: penetration `δ = max(0, −d(x))` with `d` the surface's exact
+//! signed distance and `n` its normal at the closest point
+//! ([`surface_geometry`](super::surface_geometry): a plane's `n·(x − p)`, a
+//! sphere's or cylinder's radial one), rate `δ̇ = −n·ẋ`, and a
 //! Kelvin–Voigt force on the tool that never pulls,
 //! `F_n = max(0, K δ + D δ̇)` along `n` (Hunt & Crossley 1975 discuss why the
 //! clipping is needed). A static press with normal force `F` therefore sits
@@ -20,6 +23,7 @@
 //! stays put (up to the bristle's elastic `|F_t|/K`).
 
 use super::environment::Surface;
+use super::surface_geometry::ContactParams;
 use nalgebra::Vector3;
 
 /// The force of one contact at one instant.
@@ -52,18 +56,17 @@ impl ContactState {
     /// The contact force for the tip at `x` moving at `v` (base frame), and
     /// the state update (anchor drag when slipping). Call once per step.
     pub fn update(&mut self, surface: &Surface, x: &Vector3<f64>, v: &Vector3<f64>) -> ContactForce {
-        let Surface::Plane {
-            point,
-            normal: n,
-            stiffness: k,
-            damping: d,
-            friction: mu,
-        } = *surface;
-        let depth = -n.dot(&(x - point));
+        let (distance, n) = surface.distance_normal(x);
+        let depth = -distance;
         if depth <= 0.0 {
             self.touching = false;
             return ContactForce::default();
         }
+        let ContactParams {
+            stiffness: k,
+            damping: d,
+            friction: mu,
+        } = surface.contact();
         // The tip's projection on the surface; a new touch anchors there.
         let foot = x + n * depth;
         if !self.touching {

@@ -5,10 +5,13 @@
 //!
 //! These types are also the environment file format (DESIGN.md:
 //! `{"surfaces": [{"shape": "plane", "point", "normal", "stiffness",
-//! "damping", "friction"}]}`, unknown fields refused): serde reads and writes
+//! "damping", "friction"}]}`, or `"shape": "sphere"|"cylinder"` with
+//! `center`, `axis` (cylinder), `radius` and `side: "outside"|"inside"`;
+//! unknown fields refused): serde reads and writes
 //! them, the JSON Schema is generated from them
 //! ([`environment_format`](super::environment_format)). A new shape is one
-//! new variant of [`Surface`] (with its fields' docs and serde attributes).
+//! new variant of [`Surface`] (with its fields' docs and serde attributes)
+//! and its geometry in [`surface_geometry`](super::surface_geometry).
 //!
 //! The default table's contact parameters are defined here, once
 //! ([`TABLE_STIFFNESS`], [`TABLE_DAMPING`], [`TABLE_FRICTION`]).
@@ -36,7 +39,20 @@ fn table_friction() -> f64 {
     TABLE_FRICTION
 }
 
-/// One compliant surface (`"shape"` says which).
+/// Which side of a curved surface is solid.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// The solid is inside the radius, the tool outside (a ball, a pipe's
+    /// outer wall, a fender).
+    #[default]
+    Outside,
+    /// The solid is outside the radius, the tool inside (a bowl, the inside
+    /// of a pipe).
+    Inside,
+}
+
+/// One compliant surface (`"shape"` says which; a plane when left out).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(tag = "shape", rename_all = "lowercase", deny_unknown_fields)]
 pub enum Surface {
@@ -68,6 +84,68 @@ pub enum Surface {
         #[schemars(range(min = 0.0))]
         friction: f64,
     },
+    /// A sphere of `radius` about `center`: with `side = outside` the tool
+    /// penetrates it by `δ = max(0, R − |x − c|)` (a ball), with `inside`
+    /// by `δ = max(0, |x − c| − R)` (a bowl); the normal is radial, into
+    /// free space.
+    Sphere {
+        /// Centre, m, base frame.
+        #[serde(with = "crate::format::vec3")]
+        #[schemars(with = "[f64; 3]")]
+        center: Vector3<f64>,
+        /// Radius, m (> 0).
+        #[schemars(extend("exclusiveMinimum" = 0.0))]
+        radius: f64,
+        /// Which side the tool is on (default `outside`).
+        #[serde(default)]
+        side: Side,
+        /// Normal stiffness, N/m (> 0; default [`TABLE_STIFFNESS`]).
+        #[serde(default = "table_stiffness")]
+        #[schemars(extend("exclusiveMinimum" = 0.0))]
+        stiffness: f64,
+        /// Normal damping, N·s/m (≥ 0; default [`TABLE_DAMPING`]).
+        #[serde(default = "table_damping")]
+        #[schemars(range(min = 0.0))]
+        damping: f64,
+        /// Coulomb friction coefficient μ (≥ 0; default [`TABLE_FRICTION`]).
+        #[serde(default = "table_friction")]
+        #[schemars(range(min = 0.0))]
+        friction: f64,
+    },
+    /// An infinite circular cylinder of `radius` about the line through
+    /// `center` along unit `axis`: the distance is taken from the axis
+    /// (`r = |(x − c) − a (a·(x − c))|`); `side = outside`: a rod or a pipe's
+    /// outer wall (`δ = max(0, R − r)`), `inside`: the inside of a pipe
+    /// (`δ = max(0, r − R)`); the normal is radial, into free space.
+    Cylinder {
+        /// A point on the axis, m, base frame.
+        #[serde(with = "crate::format::vec3")]
+        #[schemars(with = "[f64; 3]")]
+        center: Vector3<f64>,
+        /// Unit direction of the axis (within 1e-6 of unit length is
+        /// normalised on reading; its sign does not matter).
+        #[serde(with = "crate::format::vec3")]
+        #[schemars(with = "[f64; 3]")]
+        axis: Vector3<f64>,
+        /// Radius, m (> 0).
+        #[schemars(extend("exclusiveMinimum" = 0.0))]
+        radius: f64,
+        /// Which side the tool is on (default `outside`).
+        #[serde(default)]
+        side: Side,
+        /// Normal stiffness, N/m (> 0; default [`TABLE_STIFFNESS`]).
+        #[serde(default = "table_stiffness")]
+        #[schemars(extend("exclusiveMinimum" = 0.0))]
+        stiffness: f64,
+        /// Normal damping, N·s/m (≥ 0; default [`TABLE_DAMPING`]).
+        #[serde(default = "table_damping")]
+        #[schemars(range(min = 0.0))]
+        damping: f64,
+        /// Coulomb friction coefficient μ (≥ 0; default [`TABLE_FRICTION`]).
+        #[serde(default = "table_friction")]
+        #[schemars(range(min = 0.0))]
+        friction: f64,
+    },
 }
 
 impl Surface {
@@ -83,32 +161,58 @@ impl Surface {
         }
     }
 
-    /// Checks finiteness, a unit normal (within 1e-9), a positive stiffness
-    /// and non-negative damping and friction; `field` names it in errors.
+    /// Checks finiteness, a unit normal or axis (within 1e-9), a positive
+    /// radius and stiffness and non-negative damping and friction; `field`
+    /// names it in errors (`surfaces[0].radius`).
     pub fn validate(&self, field: &str) -> Result<()> {
-        let Surface::Plane {
-            point,
-            normal,
-            stiffness,
-            damping,
-            friction,
-        } = self;
-        if !point.iter().all(|v| v.is_finite()) {
-            return Err(CoreError::data(format!("{field}.point"), None, "must be finite"));
-        }
-        let norm = normal.norm();
-        if !norm.is_finite() || (norm - 1.0).abs() > 1e-9 {
+        let (position, direction, radius) = match self {
+            Surface::Plane { point, normal, .. } => (("point", point), Some(("normal", normal)), None),
+            Surface::Sphere { center, radius, .. } => (("center", center), None, Some(*radius)),
+            Surface::Cylinder {
+                center, axis, radius, ..
+            } => (("center", center), Some(("axis", axis)), Some(*radius)),
+        };
+        if !position.1.iter().all(|v| v.is_finite()) {
             return Err(CoreError::data(
-                format!("{field}.normal"),
+                format!("{field}.{}", position.0),
                 None,
-                format!("must be a unit vector, got norm {norm}"),
+                "must be finite",
             ));
         }
-        let checks = [
-            ("stiffness", *stiffness, *stiffness > 0.0, "must be finite and > 0 N/m"),
-            ("damping", *damping, *damping >= 0.0, "must be finite and ≥ 0 N·s/m"),
-            ("friction", *friction, *friction >= 0.0, "must be finite and ≥ 0"),
+        if let Some((name, d)) = direction {
+            let norm = d.norm();
+            if !norm.is_finite() || (norm - 1.0).abs() > 1e-9 {
+                return Err(CoreError::data(
+                    format!("{field}.{name}"),
+                    None,
+                    format!("must be a unit vector, got norm {norm}"),
+                ));
+            }
+        }
+        let contact = self.contact();
+        let mut checks = vec![
+            (
+                "stiffness",
+                contact.stiffness,
+                contact.stiffness > 0.0,
+                "must be finite and > 0 N/m",
+            ),
+            (
+                "damping",
+                contact.damping,
+                contact.damping >= 0.0,
+                "must be finite and ≥ 0 N·s/m",
+            ),
+            (
+                "friction",
+                contact.friction,
+                contact.friction >= 0.0,
+                "must be finite and ≥ 0",
+            ),
         ];
+        if let Some(r) = radius {
+            checks.insert(0, ("radius", r, r > 0.0, "must be finite and > 0 m"));
+        }
         for (name, value, ok, reason) in checks {
             if !value.is_finite() || !ok {
                 return Err(CoreError::data(

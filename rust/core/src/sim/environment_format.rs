@@ -16,21 +16,25 @@ pub fn from_json(text: &str) -> Result<Environment> {
     read(parse_text(text, "environment")?)
 }
 
-/// An environment from a parsed JSON document: normals within [`UNIT_TOL`]
-/// of unit length are normalised, then every surface is validated.
+/// An environment from a parsed JSON document: normals and axes within
+/// [`UNIT_TOL`] of unit length are normalised, then every surface is validated.
 pub fn read(doc: Value) -> Result<Environment> {
     let mut env: Environment = from_value(doc, "")?;
     for (i, s) in env.surfaces.iter_mut().enumerate() {
-        let Surface::Plane { normal, .. } = s;
-        let norm = normal.norm();
+        let (name, direction) = match s {
+            Surface::Plane { normal, .. } => ("normal", normal),
+            Surface::Cylinder { axis, .. } => ("axis", axis),
+            Surface::Sphere { .. } => continue,
+        };
+        let norm = direction.norm();
         if !(norm.is_finite() && (norm - 1.0).abs() <= UNIT_TOL) {
             return Err(CoreError::data(
-                format!("surfaces[{i}].normal"),
+                format!("surfaces[{i}].{name}"),
                 None,
                 format!("must be a unit vector, has norm {norm}"),
             ));
         }
-        *normal /= norm;
+        *direction /= norm;
     }
     env.validate()?;
     Ok(env)
@@ -74,6 +78,14 @@ pub(crate) fn surfaces<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<V
         .map(|(i, mut v)| {
             if let Some(o) = v.as_object_mut() {
                 o.entry("shape").or_insert_with(|| "plane".into());
+                // serde's internally tagged enums lose the path of a bad variant.
+                if let Some(side) = o
+                    .get("side")
+                    .filter(|s| !matches!(s.as_str(), Some("outside" | "inside")))
+                {
+                    let reason = format!("expected \"outside\" or \"inside\", got {side}");
+                    return Err(crate::format::nested_field(&format!("[{i}].side"), &reason));
+                }
             }
             nested_at(&format!("[{i}]"), v)
         })

@@ -6,6 +6,7 @@
 //!
 //! - [`environment`]: compliant surfaces (stiffness, damping, friction), also
 //!   the environment file format ([`environment_format`] reads and writes it).
+//! - [`surface_geometry`]: each shape's exact distance, normal and geodesics.
 //! - [`contact`]: the tip–surface contact law with stick–slip friction.
 //! - [`motor`]: rotor inertia, joint spring, Karnopp friction, torque sensor.
 //! - [`sensors`]: seeded noise and bias.
@@ -26,12 +27,14 @@ mod rapier_arm;
 mod rapier_conv;
 pub mod readings;
 pub mod sensors;
+pub mod surface_geometry;
 pub mod teacher;
 
 pub use contact_law::{ContactForce, ContactState};
-pub use environment::{Environment, Surface};
+pub use environment::{Environment, Side, Surface};
 pub use motor::{MotorParams, MotorState};
 pub use plant::Plant;
 pub use plant_config::PlantConfig;
 pub use readings::PlantReadings;
 pub use sensors::SensorConfig;
+pub use surface_geometry::ContactParams;

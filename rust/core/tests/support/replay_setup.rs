@@ -87,7 +87,9 @@ pub struct Score {
 /// the demonstrated profile (aligned at the replay's contact onset) over
 /// the contact rows, divided by the profile's mean.
 pub fn score(program: &TaskProgram, env: &Environment, tr: &Trace) -> Score {
-    let Surface::Plane { normal, .. } = env.surfaces[0];
+    let Surface::Plane { normal, .. } = env.surfaces[0] else {
+        panic!("score: a plane environment")
+    };
     let fnormal: Vec<f64> = (0..tr.len())
         .map(|i| -Trace::row3(&tr.force_true, i).dot(&normal))
         .collect();

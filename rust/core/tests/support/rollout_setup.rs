@@ -183,7 +183,10 @@ pub fn press(seconds: f64, motor: MotorParams, ratio: f64, force: impl Fn(f64) -
         stiffness,
         damping,
         ..
-    } = Surface::table();
+    } = Surface::table()
+    else {
+        unreachable!("the table is a plane")
+    };
     let frame = contact_frame(&normal);
     let m: [f64; 3] = std::array::from_fn(|i| {
         let u = frame.column(i).into_owned();

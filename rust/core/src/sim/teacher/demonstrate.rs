@@ -110,6 +110,7 @@ pub fn run_teacher(config: &TeacherConfig) -> Result<TeacherRun> {
             contact_intervals: Vec::new(),
             surfaces: Vec::new(),
             phases: plan.phases().to_vec(),
+            surface_normals: layout.curved.map(|_| Vec::with_capacity(samples)),
         },
     };
     let mut position_noise = Rng::new(position_seed);
@@ -118,14 +119,13 @@ pub fn run_teacher(config: &TeacherConfig) -> Result<TeacherRun> {
         let t = i as f64 * dt;
         let r = *plant.readings();
         let target = plan.sample(t);
-        let mut gaps = [0.0; 2];
-        for (g, n) in gaps.iter_mut().zip(&layout.normals[..pressed]) {
-            *g = n.dot(&(r.tip - layout.start));
-        }
+        let (normals, gaps) = layout.pressed_at(&r.tip);
+        // On a curved surface the push follows the normal under the tool.
+        let basis = if layout.curved.is_some() { normals } else { layout.basis };
         let f_hand = config.hand.force(
             &target,
-            &layout.normals[..pressed],
-            &layout.basis[..pressed],
+            &normals[..pressed],
+            &basis[..pressed],
             &gaps[..pressed],
             &r.tip,
             &r.tip_velocity,
@@ -139,6 +139,10 @@ pub fn run_teacher(config: &TeacherConfig) -> Result<TeacherRun> {
         run.tau.extend_from_slice(&r.tau_j.as_slice()[..n]);
         run.force_true.push([r.force_true.x, r.force_true.y, r.force_true.z]);
         run.hand_force.push([f_hand.x, f_hand.y, f_hand.z]);
+        if let (Some(c), Some(normals)) = (&layout.curved, &mut run.truth.surface_normals) {
+            let n = c.normal_at(&r.tip);
+            normals.push([n.x, n.y, n.z]);
+        }
         for s in 0..s_count {
             let c = plant.contact_force(s).unwrap_or_default();
             run.normal_force.push(c.normal);

@@ -30,6 +30,9 @@ pub(crate) struct Layout {
     pub count: usize,
     /// Unit combined normal `Σ nₛ / |Σ nₛ|`, along which the tool approaches.
     pub approach: Vector3<f64>,
+    /// The pressed surface when it is curved (the wipe follows its geodesic
+    /// and the push its normal under the tool); `None` for planes.
+    pub curved: Option<Surface>,
 }
 
 /// Gram–Schmidt of `vectors` (unit results; fails on a dependent one).
@@ -65,10 +68,14 @@ impl Layout {
             ));
         }
         // Constraints on the start: on each pressed plane, and in the arm's plane.
-        let mut planes: Vec<(Vector3<f64>, Vector3<f64>)> = surfaces[..count]
-            .iter()
-            .map(|Surface::Plane { point, normal, .. }| (*point, *normal))
-            .collect();
+        // A curved surface stands in for its tangent plane at the point
+        // closest to the work point.
+        let w = scenario.work_point();
+        let tangent_plane = |s: &Surface| match s {
+            Surface::Plane { point, normal, .. } => (*point, *normal),
+            _ => (s.project(&w), s.normal_at(&w)),
+        };
+        let mut planes: Vec<(Vector3<f64>, Vector3<f64>)> = surfaces[..count].iter().map(tangent_plane).collect();
         if scenario.planar() {
             planes.push((Vector3::zeros(), Vector3::y()));
         }
@@ -87,7 +94,6 @@ impl Layout {
         })?;
         // Nearest point to the work point on the intersection of the planes:
         // x = w + Σ λⱼ nⱼ with G λ = (nⱼ·(pⱼ − w)), G the Gram matrix.
-        let w = scenario.work_point();
         let m = planes.len();
         let mut gram = Matrix3::identity();
         let mut rhs = Vector3::zeros();
@@ -121,6 +127,21 @@ impl Layout {
         let approach = sum.normalize();
         let rest_q = scenario.rest_q();
         let rest = arm.tip_position(&rest_q);
+        let curved = surfaces[..count].iter().copied().find(Surface::curved);
+        if let Some(s) = curved {
+            let off = s.distance_normal(&start).0;
+            if count > 1 || off.abs() > 1e-9 {
+                return Err(CoreError::data(
+                    "surfaces[0]",
+                    None,
+                    format!(
+                        "the {} scenario cannot wipe this curved surface ({off:.3} m off its start): \
+                         one curved surface, symmetric about the planar arm's X–Z plane",
+                        scenario.name()
+                    ),
+                ));
+            }
+        }
         Ok(Layout {
             rest_q,
             rest,
@@ -130,7 +151,48 @@ impl Layout {
             basis,
             count,
             approach,
+            curved,
         })
+    }
+
+    /// Where the wipe is after the arc length `s` along the surface.
+    pub(crate) fn along(&self, s: f64) -> Vector3<f64> {
+        match &self.curved {
+            Some(c) => c.walk(&self.start, &self.wipe, s),
+            None => self.start + self.wipe * s,
+        }
+    }
+
+    /// The wipe's unit tangent after the arc length `s` (a central
+    /// difference of the exact geodesic on a curved surface).
+    pub(crate) fn tangent(&self, s: f64) -> Vector3<f64> {
+        const H: f64 = 1e-6;
+        match &self.curved {
+            Some(_) => ((self.along(s + H) - self.along(s - H)) / (2.0 * H)).normalize(),
+            None => self.wipe,
+        }
+    }
+
+    /// The direction the tool leaves the surface along after the arc length `s`.
+    pub(crate) fn leave(&self, s: f64) -> Vector3<f64> {
+        match &self.curved {
+            Some(c) => c.normal_at(&self.along(s)),
+            None => self.approach,
+        }
+    }
+
+    /// The pressed surfaces' normals under the tool at `tip` and the tip's
+    /// heights above them, m (planes: the layout's normals and `n·(tip − start)`).
+    pub(crate) fn pressed_at(&self, tip: &Vector3<f64>) -> ([Vector3<f64>; 2], [f64; 2]) {
+        let mut gaps = [0.0; 2];
+        if let Some(c) = &self.curved {
+            let (d, n) = c.distance_normal(tip);
+            return ([n, Vector3::zeros()], [d, 0.0]);
+        }
+        for (g, n) in gaps.iter_mut().zip(&self.normals[..self.count]) {
+            *g = n.dot(&(tip - self.start));
+        }
+        (self.normals, gaps)
     }
 
     /// Checks that `point` is within the arm's comfortable reach.

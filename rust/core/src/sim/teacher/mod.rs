@@ -4,7 +4,7 @@
 //! rest → approach → contact → wipe back and forth while pushing 5–15 N into
 //! the surface → lift → return to rest, and the sensors record it at 1 kHz.
 //!
-//! - [`scenario`]: the scenes (`wipe`, `tilted`, `wall`, `edge`).
+//! - [`scenario`]: the scenes (`wipe`, `tilted`, `wall`, `edge`, `curved`).
 //! - `layout`: where on the given surfaces the person works.
 //! - `motion`: minimum-jerk moves and wobble.
 //! - [`plan`]: the seeded plan (pace, strokes, push profile, wobble).
@@ -30,6 +30,6 @@ pub mod truth;
 pub use demonstrate::{run_teacher, TeacherRun};
 pub use hand::Hand;
 pub use plan::Phase;
-pub use scenario::{Scenario, TILT_DEG};
+pub use scenario::{Scenario, CURVED_RADIUS, TILT_DEG};
 pub use teacher_config::{DemoNoise, TeacherConfig};
 pub use truth::{SurfaceTruth, Truth};

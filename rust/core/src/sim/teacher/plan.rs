@@ -148,12 +148,12 @@ impl Plan {
     pub(crate) fn waypoints(&self) -> [Vector3<f64>; 4] {
         let l = &self.layout;
         let far = self.strokes.iter().map(|s| s.s1).fold(0.0_f64, f64::max);
-        let end = l.start + l.wipe * self.strokes.last().map_or(0.0, |s| s.s1);
+        let last = self.strokes.last().map_or(0.0, |s| s.s1);
         [
             l.start,
-            l.start + l.wipe * far,
+            l.along(far),
             l.start + l.approach * self.hover,
-            end + l.approach * self.lift,
+            l.along(last) + l.leave(last) * self.lift,
         ]
     }
 
@@ -182,8 +182,8 @@ impl Plan {
         let (t0, t1) = (p[k].t_start, p[k].t_end);
         let hover = l.start + l.approach * self.hover;
         let (s_end, _) = self.stroke(p[5].t_start);
-        let wiped = l.start + l.wipe * s_end;
-        let lifted = wiped + l.approach * self.lift;
+        let wiped = l.along(s_end);
+        let lifted = wiped + l.leave(s_end) * self.lift;
         let mut target = HandTarget::at(l.rest);
         let mut push = 0.0;
         match k {
@@ -205,8 +205,8 @@ impl Plan {
             }
             3..=5 => {
                 let (s, ds) = self.stroke(t);
-                target.position = l.start + l.wipe * s;
-                target.velocity = l.wipe * ds;
+                target.position = l.along(s);
+                target.velocity = l.tangent(s) * ds;
                 target.weight = 1.0;
             }
             6 => {

@@ -7,6 +7,7 @@
 //! | `tilted` | `planar2` | 0: the table tilted [`TILT_DEG`] about +y through `(0.45, 0, 0)` | along the slope in the X–Z plane |
 //! | `wall` | `spatial3` | 0: a wall `x = 0.55` (normal −x); 1: the table, not touched | along y, pressing into the wall at `z ≈ 0.17` |
 //! | `edge` | `spatial3` | 0: the table; 1: a wall `x = 0.50` (normal −x) | along the edge (y), pressing into both |
+//! | `curved` | `planar2` | 0: the outside of a cylinder along y, radius [`CURVED_RADIUS`], its top at `(0.40, 0, 0)` | across its side in the X–Z plane, the normal turning with the wipe |
 //!
 //! The person presses into the first [`pressed_surfaces`](Scenario::pressed_surfaces)
 //! surfaces; every surface has the default table's contact parameters
@@ -14,11 +15,14 @@
 
 use crate::error::{CoreError, Result};
 use crate::model::{ArmModel, JointVector};
-use crate::sim::{Environment, Surface};
+use crate::sim::{ContactParams, Environment, Side, Surface};
 use nalgebra::Vector3;
 
 /// Tilt of the `tilted` scenario's table about the base y axis, degrees.
 pub const TILT_DEG: f64 = 10.0;
+
+/// Radius of the `curved` scenario's cylinder, m.
+pub const CURVED_RADIUS: f64 = 0.15;
 
 /// A demonstration scene.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -32,19 +36,27 @@ pub enum Scenario {
     Wall,
     /// `spatial3` pressing into the edge where a wall meets the table.
     Edge,
+    /// `planar2` wiping across the side of a cylinder (a fender, a pipe).
+    Curved,
 }
 
 impl Scenario {
     /// Every scenario.
-    pub const ALL: [Scenario; 4] = [Scenario::Wipe, Scenario::Tilted, Scenario::Wall, Scenario::Edge];
+    pub const ALL: [Scenario; 5] = [
+        Scenario::Wipe,
+        Scenario::Tilted,
+        Scenario::Wall,
+        Scenario::Edge,
+        Scenario::Curved,
+    ];
 
-    /// The scenario called `name` (`"wipe"`, `"tilted"`, `"wall"`, `"edge"`).
+    /// The scenario called `name` (`"wipe"`, `"tilted"`, `"wall"`, `"edge"`, `"curved"`).
     pub fn parse(name: &str) -> Result<Scenario> {
         Scenario::ALL.into_iter().find(|s| s.name() == name).ok_or_else(|| {
             CoreError::data(
                 "scenario",
                 None,
-                format!("unknown scenario {name:?} (expected one of wipe, tilted, wall, edge)"),
+                format!("unknown scenario {name:?} (expected one of wipe, tilted, wall, edge, curved)"),
             )
         })
     }
@@ -56,12 +68,13 @@ impl Scenario {
             Scenario::Tilted => "tilted",
             Scenario::Wall => "wall",
             Scenario::Edge => "edge",
+            Scenario::Curved => "curved",
         }
     }
 
     /// Whether the arm is `planar2` (else `spatial3`).
     pub fn planar(self) -> bool {
-        matches!(self, Scenario::Wipe | Scenario::Tilted)
+        matches!(self, Scenario::Wipe | Scenario::Tilted | Scenario::Curved)
     }
 
     /// The arm's preset name.
@@ -85,12 +98,11 @@ impl Scenario {
     /// The scene's surfaces (see the module table).
     pub fn environment(self) -> Environment {
         let table = Surface::table();
-        let Surface::Plane {
+        let ContactParams {
             stiffness,
             damping,
             friction,
-            ..
-        } = table;
+        } = table.contact();
         let plane = |point: Vector3<f64>, normal: Vector3<f64>| Surface::Plane {
             point,
             normal,
@@ -107,6 +119,15 @@ impl Scenario {
             }
             Scenario::Wall => vec![wall(0.55), table],
             Scenario::Edge => vec![table, wall(0.50)],
+            Scenario::Curved => vec![Surface::Cylinder {
+                center: Vector3::new(0.40, 0.0, -CURVED_RADIUS),
+                axis: Vector3::y(),
+                radius: CURVED_RADIUS,
+                side: Side::Outside,
+                stiffness,
+                damping,
+                friction,
+            }],
         };
         Environment { surfaces }
     }
@@ -134,6 +155,8 @@ impl Scenario {
     pub(crate) fn work_point(self) -> Vector3<f64> {
         match self {
             Scenario::Wipe | Scenario::Tilted => Vector3::new(0.36, 0.0, 0.0),
+            // 25° before the cylinder's top: the strokes cross it.
+            Scenario::Curved => Vector3::new(0.33, 0.0, 0.0),
             Scenario::Wall => Vector3::new(0.55, -0.06, 0.17),
             Scenario::Edge => Vector3::new(0.50, -0.06, 0.0),
         }

@@ -34,6 +34,10 @@ pub struct Truth {
     pub surfaces: Vec<SurfaceTruth>,
     /// The person's phases.
     pub phases: Vec<Phase>,
+    /// A curved primary surface's unit normal (into free space) at the
+    /// point closest to the true tip, per sample; `None` for a plane (its
+    /// normal is the surface's).
+    pub surface_normals: Option<Vec<[f64; 3]>>,
 }
 
 impl Truth {
@@ -41,6 +45,26 @@ impl Truth {
     /// stiffness, damping and friction.
     pub fn primary(&self) -> &Surface {
         &self.surfaces[0].surface
+    }
+
+    /// The primary surface's normal: a plane's own; a curved one's mean
+    /// over the samples in contact with it (normalised), as a program's
+    /// contact segment gives it.
+    pub fn mean_normal(&self) -> [f64; 3] {
+        let primary = &self.surfaces[0];
+        let (Some(normals), true) = (&self.surface_normals, primary.surface.curved()) else {
+            let n = primary.surface.normal_at(&nalgebra::Vector3::zeros());
+            return [n.x, n.y, n.z];
+        };
+        let mut sum = nalgebra::Vector3::zeros();
+        for [a, b] in &primary.contact_intervals {
+            let (i0, i1) = ((a / self.dt).round() as usize, (b / self.dt).round() as usize);
+            for n in normals.iter().take(i1 + 1).skip(i0) {
+                sum += nalgebra::Vector3::from(*n);
+            }
+        }
+        let n = sum.try_normalize(0.0).unwrap_or_else(nalgebra::Vector3::z);
+        [n.x, n.y, n.z]
     }
 
     /// The phase called `name` (the first one).
