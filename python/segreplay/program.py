@@ -34,6 +34,7 @@ __all__ = [
     "AnalysisParameters",
     "Exit",
     "ForceProfile",
+    "NormalPath",
     "Path",
     "Segment",
     "Source",
@@ -104,6 +105,29 @@ class ForceProfile:
         return cls(t, _array(d["force"], -1), _array(d["directions"], -1, len(t)))
 
 
+@dataclass(frozen=True, eq=False)
+class NormalPath:
+    """A contact segment's normal along its path on a curved part: ``t`` (M,)
+    s, strictly increasing, inside the segment; ``n`` (M, 3) unit normals out
+    of the surface, base frame (the replay interpolates between them)."""
+
+    t: Array
+    n: Array
+
+    @classmethod
+    def _view(cls, d: dict[str, Any]) -> NormalPath:
+        return cls(_array(d["t"], -1), _array(d["n"], -1, 3))
+
+    def at(self, t: Any) -> Array:
+        """The unit normals at times ``t`` (s; any shape, ``(..., 3)`` out),
+        interpolated linearly and renormalised, held at the ends (as the replay
+        follows them)."""
+        tt = np.asarray(t, dtype=np.float64)
+        v = np.stack([np.interp(tt, self.t, self.n[:, i]) for i in range(3)], axis=-1)
+        out: Array = v / np.linalg.norm(v, axis=-1, keepdims=True)
+        return out
+
+
 ExitType = Literal["force_above", "force_below", "path_end", "time"]
 
 
@@ -160,6 +184,9 @@ class Segment:
     force_profile : ForceProfile
     tangential_path : Path
         ``path`` with its components along the constrained directions fixed at their mean.
+    normal_path : NormalPath or None
+        On a curved part, the normal along the path (``normal`` is its mean);
+        ``None`` when the normal does not turn (a plane, an edge).
     """
 
     kind: Literal["free", "contact"]
@@ -177,6 +204,7 @@ class Segment:
     unidentified_reason: str | None = None
     normal_std_err_deg: float | None = None
     stiffness_interval: tuple[float, float] | None = None
+    normal_path: NormalPath | None = None
 
     @classmethod
     def _view(cls, d: dict[str, Any]) -> Segment:
@@ -197,7 +225,19 @@ class Segment:
             stiffness_interval=(
                 None if d.get("stiffness_interval") is None else _pair(d["stiffness_interval"])
             ),
+            normal_path=None if d.get("normal_path") is None else NormalPath._view(d["normal_path"]),
         )
+
+    def normal_at(self, t: Any) -> Array:
+        """A contact segment's unit normal at demonstration times ``t`` (s):
+        ``normal_path`` where it has one, else ``normal`` (``(..., 3)``)."""
+        if self.normal is None:
+            raise DataError("normal: a free segment has no normal", "normal")
+        if self.normal_path is not None:
+            return self.normal_path.at(t)
+        shape = np.shape(np.asarray(t, dtype=np.float64))
+        out: Array = np.broadcast_to(self.normal, (*shape, 3)).copy()
+        return out
 
 
 def _pair(v: Any) -> tuple[float, float]:

@@ -11,6 +11,6 @@ pub mod types;
 pub mod validate;
 
 pub use types::{
-    AnalysisParams, BiasSource, ContactData, ExitCondition, ForceProfile, Path, Segment, SegmentKind, Source,
-    TaskProgram, MODELS,
+    AnalysisParams, BiasSource, ContactData, ExitCondition, ForceProfile, NormalPath, Path, Segment, SegmentKind,
+    Source, TaskProgram, MODELS,
 };

@@ -95,6 +95,20 @@ pub struct ForceProfile {
     pub directions: Vec<Vec<f64>>,
 }
 
+/// A contact segment's normal along its path on a curved part: unit
+/// normals (out of the surface, base frame) at times of the demonstration;
+/// the executor interpolates between them.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct NormalPath {
+    /// Times in the demonstration, s, strictly increasing, inside the segment.
+    #[schemars(length(min = 2))]
+    pub t: Vec<f64>,
+    /// Unit normals at those times (one per time), each on the same side as
+    /// the segment's `normal` (positive dot product).
+    pub n: Vec<[f64; 3]>,
+}
+
 /// What a contact segment knows about the constraint (in the file, these
 /// fields sit beside the segment's own).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -140,6 +154,10 @@ pub struct ContactData {
     /// The path with its components along the constrained directions
     /// replaced by the segment's mean: the motion along the surface.
     pub tangential_path: Path,
+    /// On a curved part, the normal along the path (`normal` is then its
+    /// mean); absent when the normal does not turn (a plane, an edge).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal_path: Option<NormalPath>,
 }
 
 /// One segment of the program. In the file: an object with `kind`,

@@ -1,7 +1,9 @@
 //! [`TaskProgram::validate`]: every invariant an executor relies on, with
 //! errors that name the offending field (`segments[2].normal`).
 
-use super::types::{ContactData, ExitCondition, ForceProfile, Path, Segment, SegmentKind, TaskProgram, MODELS};
+use super::types::{
+    ContactData, ExitCondition, ForceProfile, NormalPath, Path, Segment, SegmentKind, TaskProgram, MODELS,
+};
 use crate::error::{CoreError, Result};
 
 /// Largest accepted deviation of a "unit" vector's norm from 1.
@@ -114,6 +116,38 @@ fn force_profile(field: &str, fp: &ForceProfile, n_dirs: usize, t_start: f64, t_
     Ok(())
 }
 
+fn normal_path(field: &str, np: &NormalPath, normal: &[f64; 3], t_start: f64, t_end: f64) -> Result<()> {
+    times(&format!("{field}.t"), &np.t, t_start, t_end)?;
+    if np.t.len() < 2 {
+        return Err(bad(
+            &format!("{field}.t"),
+            format!("needs at least 2 times, got {}", np.t.len()),
+        ));
+    }
+    let f_n = format!("{field}.n");
+    if np.n.len() != np.t.len() {
+        return Err(bad(&f_n, format!("{} normals for {} times", np.n.len(), np.t.len())));
+    }
+    for (i, n) in np.n.iter().enumerate() {
+        let norm = n.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if !(norm.is_finite() && (norm - 1.0).abs() <= UNIT_TOL) {
+            return Err(CoreError::data(
+                f_n.clone(),
+                Some(i),
+                format!("must be a unit vector, has norm {norm}"),
+            ));
+        }
+        if dot(n, normal) <= 0.0 {
+            return Err(CoreError::data(
+                f_n.clone(),
+                Some(i),
+                "points into the surface (against the segment's normal)",
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn forces(field: &str, v: &[f64]) -> Result<()> {
     for (i, &x) in v.iter().enumerate() {
         if !(x.is_finite() && x >= 0.0) {
@@ -216,7 +250,11 @@ fn contact(field: &str, c: &ContactData, seg: &Segment) -> Result<()> {
         &c.tangential_path,
         seg.t_start,
         seg.t_end,
-    )
+    )?;
+    match &c.normal_path {
+        Some(np) => normal_path(&format!("{field}.normal_path"), np, &c.normal, seg.t_start, seg.t_end),
+        None => Ok(()),
+    }
 }
 
 impl TaskProgram {

@@ -3,6 +3,7 @@
 //! between two contact segments (a change of the constrained set).
 
 use super::constraint::PartConstraint;
+use super::normal_path::{normal_path, NormalPathSettings};
 use super::path::{decimate_force, decimate_path, tangential};
 use super::vec::dot;
 use super::windows::Constraint;
@@ -124,6 +125,10 @@ pub fn contact_segment(
         *d = d.map(|x| x / nd);
     }
     let normal = dirs[0];
+    // A single surface whose normal turns along the path (a curved part).
+    let normal_path = (dirs.len() == 1)
+        .then(|| normal_path(t, p, f, (a, b), &normal, step, &NormalPathSettings::default()))
+        .flatten();
     // The force pushed into each surface (along minus its direction).
     let series: Vec<Vec<f64>> = dirs.iter().map(|d| f.iter().map(|x| -dot(x, d)).collect()).collect();
     let path = decimate_path(t, p, a, b, step);
@@ -144,6 +149,7 @@ pub fn contact_segment(
             stiffness_interval: con.stiffness_interval,
             force_profile: decimate_force(t, &series, a, b, step),
             tangential_path,
+            normal_path,
         }),
         path,
     }

@@ -21,6 +21,7 @@ pub mod constraint;
 pub mod coplanar;
 pub mod detection;
 pub mod free_space;
+pub mod normal_path;
 pub mod parts;
 pub mod path;
 pub mod pooled;
