@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 from .linalg import unit
 from .program import TaskProgram
 from .replay_environment import resolve_environment
+from .surface_geometry import distance_normal
 from .trace import MODES, ReplayTrace
 from .validate import real
 
@@ -31,6 +32,38 @@ def _runs_below(x: NDArray[np.bool_], min_len: int) -> int:
     return int(np.count_nonzero(lengths >= min_len))
 
 
+def _demo_time(trace: ReplayTrace, seg: Any, a: int, b: int) -> Array:
+    """Demonstration time of the trace's rows ``a..=b`` (aligned at the segment's detected onset)."""
+    out: Array = seg.t_start + (trace.t[a : b + 1] - trace.t[a])
+    return out
+
+
+def _normal_force(
+    trace: ReplayTrace, surfaces: list[dict[str, Any]], seg_normals: Array, a: int, b: int
+) -> tuple[Array, Array]:
+    """The surface a contact segment (rows ``a..=b``, program normals ``seg_normals``)
+    pressed — the one whose normal at the tip is closest to the program's — its
+    normal (a plane: ``(3,)``; a curved one: ``(N, 3)``, per sample at the tip)
+    and the true normal force along it, ``(N,)`` N."""
+    if not surfaces:
+        n = unit(seg_normals.mean(axis=0))
+        return n, -(trace.f_true @ n)
+    best: tuple[float, Array] | None = None
+    for s in surfaces:
+        if s.get("shape", "plane") == "plane":
+            m: Array = unit(s["normal"])
+        else:
+            m = distance_normal(s, trace.p)[1]
+        m_ab = m if m.ndim == 1 else m[a : b + 1]
+        score = float(np.mean(np.sum(m_ab * seg_normals, axis=-1)))
+        if best is None or score > best[0]:
+            best = (score, m)
+    assert best is not None
+    n = best[1]
+    fn = -(trace.f_true @ n) if n.ndim == 1 else -np.sum(trace.f_true * n, axis=1)
+    return n, fn
+
+
 def evaluate(
     trace: ReplayTrace,
     program: TaskProgram,
@@ -45,7 +78,9 @@ def evaluate(
 
     Everything is computed from the TRUE contact force along the replay
     environment's surface normal (for each contact segment, the surface whose
-    normal is closest to the segment's).
+    normal is closest to the segment's); on a curved surface (a sphere, a
+    cylinder) along its normal at the contact point, sample by sample, and
+    against the program's normal along the path (``normal_path``).
 
     Returns
     -------
@@ -70,7 +105,7 @@ def evaluate(
     grace = real(grace, "grace", lo=0.0)
     impact_window = real(impact_window, "impact_window", lo=0.0)
     env_d = resolve_environment(env).to_dict() if env is not None else trace.env
-    normals = [unit(s["normal"]) for s in env_d["surfaces"]]
+    surfaces = env_d["surfaces"]
     dt = float(np.median(np.diff(trace.t))) if trace.t.size > 1 else 1e-3
     min_len = max(1, round(min(loss_duration / dt, trace.t.size + 1.0)))
     losses, reached, peak = 0, 0, 0.0
@@ -87,9 +122,7 @@ def evaluate(
         assert seg.normal is not None and seg.force_profile is not None and seg.tangential_path is not None
         reached += 1
         a, b = int(rows[0]), int(rows[-1])
-        seg_normal = unit(seg.normal)
-        n = max(normals, key=lambda m: float(m @ seg_normal)) if normals else seg_normal
-        fn = -(trace.f_true @ n)
+        n, fn = _normal_force(trace, surfaces, seg.normal_at(_demo_time(trace, seg, a, b)), a, b)
         # The first touch of this segment: skip the tail of the previous
         # contact (the tool still touches while it lifts off after the switch
         # to free motion), which is not this segment's impact; without a lift
@@ -124,7 +157,8 @@ def evaluate(
         path = seg.tangential_path
         p_demo = np.column_stack([np.interp(tau, path.t, path.p[:, i]) for i in range(3)])
         d = trace.p[a : b + 1] - p_demo
-        d_along = d - np.outer(d @ n, n)
+        n_ab = n if n.ndim == 1 else n[a : b + 1]
+        d_along = d - (d * n_ab).sum(axis=-1, keepdims=True) * n_ab
         path2.append(np.sum(d_along**2, axis=1))
     metrics: dict[str, Any] = {"completed": bool(trace.completed)}
     if not trace.completed:

@@ -7,6 +7,7 @@
 mod execute;
 mod frame;
 mod interp;
+pub mod normal_path;
 mod playback;
 mod program_replay;
 mod replay_config;

@@ -23,6 +23,7 @@
 //! Nothing here allocates per tick.
 
 use super::interp::{min_jerk, path_at, scalar_at};
+use super::normal_path;
 use super::replay_config::ReplayConfig;
 use super::segment_plan::{plan, SegmentPlan};
 use super::surface_tracker::SurfaceTracker;
@@ -142,6 +143,20 @@ impl ProgramReplay {
         self.program.segments[self.seg].t_start + (t - self.t0)
     }
 
+    /// The contact gains of the current segment in `frame` (a curved
+    /// part's frame turned with its normal along the path).
+    fn contact_gains(&self, frame: Matrix3<f64>, obs: &Observation, cmd: &mut Command<'_>) {
+        let p = &self.plans[self.seg];
+        let (kt, kc) = (self.cfg.tangential_stiffness, self.cfg.constrained_stiffness);
+        let s = std::array::from_fn(|i| if i >= 3 - p.constrained { kc } else { kt });
+        let damping = ContactDamping {
+            fixed: self.cfg.constrained_damping,
+            ratio: self.cfg.contact_damping_ratio,
+            stiffness: p.stiffness,
+        };
+        set_gains(cmd, &obs.state.q, frame, s, p.constrained, damping);
+    }
+
     fn enter(&mut self, seg: usize, phase: Phase, obs: &Observation, cmd: &mut Command<'_>) {
         self.seg = seg;
         self.t0 = obs.t;
@@ -246,17 +261,21 @@ impl ProgramReplay {
             return Flow::Continue;
         };
         let tau = self.tau(obs.t);
-        let path = &c.tangential_path;
+        // A curved part: the frame turns with the normal along the path, and
+        // the free directions follow the demonstrated path itself.
+        let turn = normal_path::turn_at(c, tau);
+        let path = if turn.is_some() { &s.path } else { &c.tangential_path };
         let (x, v) = path_at(&path.t, &path.p, tau, &mut self.hints[0]);
         let (b, db) = min_jerk(obs.t - self.t0, self.cfg.blend_time);
-        let free = free_projector(p);
+        let r = turn.map_or(Matrix3::identity(), |r| r.into_inner());
+        let free = r * free_projector(p) * r.transpose();
         let constrained = Matrix3::identity() - free;
         let dt = self.last_t.map_or(0.0, |l| (obs.t - l).max(0.0));
         let limit = 0.5 * p.peak_force + 2.0;
         let prof = &c.force_profile;
         let mut force = Vector3::zeros();
         for (i, d) in c.constrained_directions.iter().enumerate().take(3) {
-            let d = Vector3::from(*d);
+            let d = r * Vector3::from(*d);
             let row = prof.directions.get(i).map_or(&prof.force, |r| r);
             // The demonstrated push along −d, never below the contact
             // threshold while in contact (the executor must not lose a
@@ -271,9 +290,15 @@ impl ProgramReplay {
         }
         self.surface.update(dt, &obs.tip);
         let along = free * (v - offset * db);
+        let follow = if turn.is_some() {
+            self.contact_gains(r * p.frame, obs, cmd);
+            Vector3::zeros()
+        } else {
+            self.surface.follow(&along)
+        };
         cmd.setpoint = Setpoint {
             position: free * (x + offset * (1.0 - b)) + constrained * anchor,
-            velocity: along + self.surface.follow(&along),
+            velocity: along + follow,
             force,
         };
         self.phase = Some(Phase::Contact {
