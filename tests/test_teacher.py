@@ -124,7 +124,8 @@ def test_every_scenario_presses_into_its_surfaces_only(scenario: str) -> None:
     wiping = (r.demo.t >= a) & (r.demo.t < b)
     pressed = [s for s in truth["surfaces"] if s["pressed"]]
     assert len(pressed) == (2 if scenario == "edge" else 1)
-    assert truth["constrained_directions"] == [s["normal"] for s in pressed]
+    # A curved surface has no one normal: its mean over the contact (surface_normal).
+    assert truth["constrained_directions"] == [s.get("normal", truth["surface_normal"]) for s in pressed]
     for i, s in enumerate(truth["surfaces"]):
         if not s["pressed"]:
             assert s["contact_intervals"] == [] and r.penetration[:, i].max() == 0.0
