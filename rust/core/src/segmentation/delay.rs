@@ -202,7 +202,10 @@ mod tests {
         let (k, dt) = (2.0e4, 1e-3);
         let push = |t: f64| 5.0 + 3.0 * (2.0 * t).sin() + 1.5 * (5.3 * t).cos();
         let t: Vec<f64> = (0..4000).map(|i| i as f64 * dt).collect();
-        let p = t.iter().flat_map(|&x| [0.02 * x, 0.01 * (1.1 * x).sin(), 0.1 - push(x) / k]).collect();
+        let p = t
+            .iter()
+            .flat_map(|&x| [0.02 * x, 0.01 * (1.1 * x).sin(), 0.1 - push(x) / k])
+            .collect();
         let f = t.iter().flat_map(|&x| [0.0, 0.0, push(x - delay)]).collect();
         (t, p, f)
     }

@@ -24,6 +24,7 @@ pub mod coplanar;
 pub mod delay;
 pub mod detection;
 pub mod free_space;
+pub mod normal_path;
 pub mod parts;
 pub mod path;
 pub mod pooled;
