@@ -22,6 +22,7 @@ fn program() -> TaskProgram {
 fn field_of(e: CoreError) -> String {
     match e {
         CoreError::Data { field, .. } | CoreError::Shape { field, .. } => field,
+        CoreError::Unreachable { .. } => "unreachable".into(),
     }
 }
 

@@ -354,6 +354,7 @@ fn field(e: &CoreError) -> (&str, Option<usize>) {
     match e {
         CoreError::Data { field, index, .. } => (field, *index),
         CoreError::Shape { field, .. } => (field, None),
+        CoreError::Unreachable { .. } => ("unreachable", None),
     }
 }
 

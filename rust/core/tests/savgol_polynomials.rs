@@ -134,6 +134,7 @@ fn field(e: CoreError) -> (String, Option<usize>) {
     match e {
         CoreError::Data { field, index, .. } => (field, index),
         CoreError::Shape { field, .. } => (field, None),
+        CoreError::Unreachable { .. } => ("unreachable".into(), None),
     }
 }
 

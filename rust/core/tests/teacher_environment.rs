@@ -24,6 +24,7 @@ fn table(z: f64, normal: Vector3<f64>, stiffness: f64) -> Environment {
 fn field(e: CoreError) -> String {
     match e {
         CoreError::Data { field, .. } | CoreError::Shape { field, .. } => field,
+        CoreError::Unreachable { .. } => "unreachable".into(),
     }
 }
 

@@ -16,6 +16,7 @@ pub fn core_err(py: Python<'_>, e: CoreError) -> PyErr {
     let (field, index) = match &e {
         CoreError::Data { field, index, .. } => (field.clone(), *index),
         CoreError::Shape { field, .. } => (field.clone(), None),
+        CoreError::Unreachable { .. } => ("program".to_string(), None),
     };
     data_error(py, e.to_string(), &field, index)
 }

@@ -4,6 +4,7 @@
 
 use super::array3::{M3, V3};
 use super::body::RigidBody;
+use super::joint_limits::JointLimits;
 use super::{JointVector, MAX_JOINTS};
 use crate::error::{CoreError, Result};
 use nalgebra::{Isometry3, Matrix3, Vector3};
@@ -80,6 +81,7 @@ pub struct ArmModel {
     tool_tip: Vector3<f64>,
     base: Isometry3<f64>,
     gravity: Vector3<f64>,
+    limits: JointLimits,
     pub(super) kernel: Kernel,
 }
 
@@ -116,6 +118,7 @@ impl ArmModel {
             tool_tip,
             base,
             gravity,
+            limits: JointLimits::unlimited(),
             kernel: Kernel::default(),
         };
         model.validate()?;
@@ -181,6 +184,18 @@ impl ArmModel {
         self.validate()?;
         self.refresh_kernel();
         Ok(self)
+    }
+
+    /// The same arm with these joint limits (none by default).
+    pub fn with_joint_limits(mut self, limits: JointLimits) -> Result<Self> {
+        limits.validate(self.n)?;
+        self.limits = limits;
+        Ok(self)
+    }
+
+    /// The joint limits (±∞ where there is none).
+    pub fn joint_limits(&self) -> &JointLimits {
+        &self.limits
     }
 
     /// Number of joints.

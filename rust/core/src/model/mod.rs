@@ -27,6 +27,7 @@ mod energy;
 mod forward_dynamics;
 mod integrate;
 mod inverse_kinematics;
+mod joint_limits;
 mod kinematics;
 pub mod presets;
 mod rnea;
@@ -34,6 +35,7 @@ mod rnea;
 pub use arm::{ArmModel, Link, GRAVITY};
 pub use body::RigidBody;
 pub use inverse_kinematics::IkOptions;
+pub use joint_limits::JointLimits;
 pub use kinematics::Kinematics;
 
 use nalgebra::{SMatrix, SVector};

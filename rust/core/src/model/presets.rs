@@ -35,9 +35,15 @@
 //! In `spatial3` the base yaw joint turns about `+ẑ`: positive `q₀` swings
 //! the arm from +x towards +y; then `x = r cos q₀`, `y = r sin q₀` with `r`
 //! the planar reach.
+//!
+//! Joint limits (the mechanical stops of an arm of this build, carried by
+//! the model, [`JointLimits`]): yaw ±[`YAW_LIMIT_DEG`], shoulder
+//! ±[`SHOULDER_LIMIT_DEG`], elbow ±[`ELBOW_LIMIT_DEG`] (the forearm cannot
+//! fold onto the upper arm).
 
 use super::arm::{ArmModel, Link, GRAVITY};
 use super::body::RigidBody;
+use super::JointLimits;
 use crate::error::{CoreError, Result};
 use nalgebra::{Isometry3, Vector3};
 
@@ -55,6 +61,13 @@ pub const SHOULDER_HEIGHT: f64 = 0.30;
 pub const UPPER_ARM_LENGTH: f64 = 0.40;
 /// Forearm length, elbow to tool tip, m.
 pub const FOREARM_LENGTH: f64 = 0.35;
+
+/// Base yaw joint range of `spatial3`, ± degrees.
+pub const YAW_LIMIT_DEG: f64 = 170.0;
+/// Shoulder joint range, ± degrees.
+pub const SHOULDER_LIMIT_DEG: f64 = 150.0;
+/// Elbow joint range, ± degrees.
+pub const ELBOW_LIMIT_DEG: f64 = 160.0;
 
 fn upper_arm(offset: Vector3<f64>) -> Link {
     Link {
@@ -74,10 +87,12 @@ fn forearm() -> Link {
     }
 }
 
-fn arm(links: &[Link]) -> ArmModel {
+fn arm(links: &[Link], limits_deg: &[f64]) -> ArmModel {
     let tip = Vector3::new(FOREARM_LENGTH, 0.0, 0.0);
     let gravity = Vector3::new(0.0, 0.0, -GRAVITY);
-    ArmModel::try_new(links, tip, Isometry3::identity(), gravity).expect("the presets are valid")
+    ArmModel::try_new(links, tip, Isometry3::identity(), gravity)
+        .and_then(|a| a.with_joint_limits(JointLimits::symmetric_deg(limits_deg)))
+        .expect("the presets are valid")
 }
 
 impl ArmModel {
@@ -85,7 +100,10 @@ impl ArmModel {
     /// X–Z plane (shoulder 0.30 m above the base, links 0.40 m and 0.35 m;
     /// masses, signs and zero pose: [`presets`](super::presets)).
     pub fn planar2() -> ArmModel {
-        arm(&[upper_arm(Vector3::new(0.0, 0.0, SHOULDER_HEIGHT)), forearm()])
+        arm(
+            &[upper_arm(Vector3::new(0.0, 0.0, SHOULDER_HEIGHT)), forearm()],
+            &[SHOULDER_LIMIT_DEG, ELBOW_LIMIT_DEG],
+        )
     }
 
     /// `planar2` on a base yaw joint about z: a 1.5 kg turret (cylinder of
@@ -97,7 +115,10 @@ impl ArmModel {
             offset: Vector3::zeros(),
             body: RigidBody::cylinder_z(1.5, SHOULDER_HEIGHT, 0.05),
         };
-        arm(&[turret, upper_arm(Vector3::new(0.0, 0.0, SHOULDER_HEIGHT)), forearm()])
+        arm(
+            &[turret, upper_arm(Vector3::new(0.0, 0.0, SHOULDER_HEIGHT)), forearm()],
+            &[YAW_LIMIT_DEG, SHOULDER_LIMIT_DEG, ELBOW_LIMIT_DEG],
+        )
     }
 
     /// The preset named `name` (one of [`PRESETS`]).

@@ -6,6 +6,7 @@
 use super::playback::Playback;
 use super::program_replay::ProgramReplay;
 use super::replay_config::ReplayConfig;
+use super::stall::{StallGuard, StallLimits};
 use crate::control::{ArmController, CartesianImpedance, ImpedanceGains, Safety, SafetyLimits, TorqueFeedback};
 use crate::error::{CoreError, Result};
 use crate::model::{ArmModel, IkOptions, JointVector};
@@ -42,14 +43,7 @@ pub enum ReplayMode {
 
 /// The joint angles that put `arm`'s tip at `program`'s start pose.
 pub fn start_pose(arm: &ArmModel, program: &TaskProgram, guess: Option<JointVector>) -> Result<JointVector> {
-    let n = arm.n();
-    let guess = guess.unwrap_or_else(|| {
-        let mut g = JointVector::zeros();
-        for (i, q) in ArmModel::rest_pose(n).into_iter().enumerate() {
-            g[i] = q;
-        }
-        g
-    });
+    let guess = guess.unwrap_or_else(|| super::prepare::rest_guess(arm));
     let target = Vector3::from(program.start_pose);
     let options = IkOptions {
         tolerance: 5e-3,
@@ -102,8 +96,10 @@ fn checked_horizon(program: &TaskProgram, cfg: &ReplayConfig, dt: f64) -> Result
 }
 
 /// Replays `program` on `driver` (already at the start pose, see
-/// [`start_pose`]) with the arm model `arm`; returns the trace (truncated to
-/// the ticks run; `trace.end` says why it ended).
+/// [`start_pose`] and [`prepare`](super::prepare)) with the arm model `arm`;
+/// returns the trace (truncated to the ticks run; `trace.end` says why it
+/// ended: an arm that cannot follow ends it `unreachable: …`,
+/// [`StallGuard`]).
 pub fn replay<D: Driver>(
     driver: &mut D,
     arm: &ArmModel,
@@ -137,6 +133,10 @@ pub fn replay<D: Driver>(
     let gains = ImpedanceGains::isotropic(1000.0, 60.0)?;
     let mut controller = ArmController::try_new(CartesianImpedance::new(arm.clone(), gains), feedback, safety)?;
     let dt = driver.period();
+    let f_on = match mode {
+        ReplayMode::Program(cfg) => cfg.f_on.unwrap_or(program.analysis.f_on),
+        ReplayMode::Playback { .. } => program.analysis.f_on,
+    };
     let (mut supervisor, ticks): (Box<dyn Supervisor>, usize) = match mode {
         ReplayMode::Program(cfg) => {
             let supervisor = ProgramReplay::try_new(program.clone(), cfg)?;
@@ -151,7 +151,8 @@ pub fn replay<D: Driver>(
         }
     };
     let mut trace = Trace::with_capacity(n, ticks);
-    run(driver, &mut controller, supervisor.as_mut(), &mut trace)?;
+    let mut guarded = StallGuard::new(supervisor.as_mut(), StallLimits::default(), f_on);
+    run(driver, &mut controller, &mut guarded, &mut trace)?;
     trace.truncate();
     Ok(trace)
 }

@@ -46,6 +46,12 @@ pub fn table(dz: f64, k: f64, tilt_deg: f64) -> Environment {
 /// against `env`.
 pub fn run(program: &TaskProgram, env: &Environment, mode: ReplayMode) -> Trace {
     let arm = ArmModel::planar2();
+    let q0 = start_pose(&arm, program, None).unwrap();
+    run_from(&arm, &q0, program, env, mode)
+}
+
+/// [`run`] on `arm` (two joints, possibly placed) from the pose `q0`.
+pub fn run_from(arm: &ArmModel, q0: &JointVector, program: &TaskProgram, env: &Environment, mode: ReplayMode) -> Trace {
     let motor = MotorParams::default();
     let config = PlantConfig {
         motors: vec![motor; 2],
@@ -53,15 +59,14 @@ pub fn run(program: &TaskProgram, env: &Environment, mode: ReplayMode) -> Trace 
         ..PlantConfig::new(2)
     };
     let mut plant = Plant::new(arm.clone(), config).unwrap();
-    let q0 = start_pose(&arm, program, None).unwrap();
-    plant.reset(&q0, &JointVector::zeros()).unwrap();
+    plant.reset(q0, &JointVector::zeros()).unwrap();
     let setup = ReplaySetup {
         feedback_ratio: 5.0,
         rotor_inertia: vec![motor.rotor_inertia; 2],
         limits: SafetyLimits::unlimited(),
         start_guess: None,
     };
-    replay(&mut plant, &arm, program, &setup, mode).unwrap()
+    replay(&mut plant, arm, program, &setup, mode).unwrap()
 }
 
 pub fn program_mode() -> ReplayMode {
@@ -128,4 +133,20 @@ pub fn score(program: &TaskProgram, env: &Environment, tr: &Trace) -> Score {
         force_rms_rel: (se / n).sqrt() / (sum / n),
         peak,
     }
+}
+
+/// The analytic wipe on a table through `(0.45, 0, z)` (2e4 N/m, no
+/// sideways wobble) with `strokes` strokes of `length` m, `time` s each.
+pub fn wipe_program(z: f64, strokes: usize, length: f64, time: f64) -> TaskProgram {
+    let cfg = ContactTaskConfig {
+        surfaces: vec![Plane::new([0.45, 0.0, z], [0.0, 0.0, 1.0])],
+        lateral_amplitude: Some(0.0),
+        strokes,
+        stroke_length: length,
+        stroke_time: time,
+        ..ContactTaskConfig::default()
+    };
+    let demo = contact_task(&cfg);
+    let flat = |v: &[[f64; 3]]| v.iter().flatten().copied().collect::<Vec<f64>>();
+    segment(&demo.t, &flat(&demo.p), &flat(&demo.f), &AnalysisSettings::default()).unwrap()
 }
