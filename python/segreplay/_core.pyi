@@ -117,6 +117,7 @@ def replay_program(
     seed: int,
     playback_stiffness: float | None,
     config: dict[str, float | None],
+    place: tuple[float, float, float, float] | None = None,
 ) -> dict[str, Any]: ...
 def teacher_surfaces(scenario: str) -> list[dict[str, Any]]: ...
 def simulate_teacher(

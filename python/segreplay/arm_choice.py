@@ -6,6 +6,7 @@ from typing import Literal
 
 import numpy as np
 
+from .placement import Place
 from .program import TaskProgram
 
 __all__ = ["PLANAR_TOLERANCE", "choose_arm"]
@@ -14,12 +15,20 @@ __all__ = ["PLANAR_TOLERANCE", "choose_arm"]
 PLANAR_TOLERANCE: float = 2e-3
 
 
-def choose_arm(program: TaskProgram) -> Literal["planar2", "spatial3"]:
-    """``"planar2"`` when every path and the start pose stay in the X–Z plane
-    (|y| < :data:`PLANAR_TOLERANCE`), else ``"spatial3"``.
+def choose_arm(program: TaskProgram, place: Place | None = None) -> Literal["planar2", "spatial3"]:
+    """``"planar2"`` when every path and the start pose stay in one X–Z plane
+    at the placement, else ``"spatial3"``.
 
-    The planar arm moves only in that plane (DESIGN.md § Conventions), so a
-    demonstration that leaves it needs the arm with a base yaw joint.
+    The planar arm moves only in its plane y = 0 (DESIGN.md § Conventions),
+    so a demonstration that leaves it needs the arm with a base yaw joint.
+    With ``place=None`` (the automatic placement, which moves a program to
+    the planar arm's plane) the path's y may be any constant (a spread below
+    2 × :data:`PLANAR_TOLERANCE`); with a placement ``(x, y, z, yaw_deg)``
+    the placed path must have |y| < :data:`PLANAR_TOLERANCE` and no yaw.
     """
     ys = np.concatenate([s.path.p[:, 1] for s in program.segments] + [program.start_pose[1:2]])
-    return "planar2" if float(np.max(np.abs(ys))) < PLANAR_TOLERANCE else "spatial3"
+    if place is None:
+        planar = float(np.ptp(ys)) < 2.0 * PLANAR_TOLERANCE
+    else:
+        planar = place[3] == 0.0 and float(np.max(np.abs(ys + place[1]))) < PLANAR_TOLERANCE
+    return "planar2" if planar else "spatial3"

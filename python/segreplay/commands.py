@@ -144,7 +144,8 @@ def _analyze(args: argparse.Namespace) -> int:
 
 
 def register_replay(sub: Any) -> None:
-    """``segreplay replay PROGRAM [--env env.json] [--arm …] [--baseline playback] -o trace.npz``."""
+    """``segreplay replay PROGRAM [--env env.json] [--arm …] [--place auto|X,Y,Z[,YAW_DEG]]
+    [--baseline playback] -o trace.npz``."""
     p = sub.add_parser(
         "replay",
         help="run a task program on the simulated arm",
@@ -173,6 +174,18 @@ def register_replay(sub: Any) -> None:
         default="auto",
         help=f"the arm (default auto: {presets[0]} for a demo in the X-Z plane, else {presets[-1]})",
     )
+    p.add_argument(
+        "--place",
+        default="auto",
+        metavar="auto|X,Y,Z[,YAW_DEG]",
+        help=(
+            "where the program (and its environment) sits on the arm: its origin in the arm's base "
+            "frame, m, and a yaw about z, degrees (spatial3 only). Default auto: the identity when the "
+            "whole path is inside the arm's well-conditioned workspace (Jacobian singular values >= "
+            "0.10 m/rad, joints >= 5 deg from their limits), else the translation keeping it deepest "
+            "inside. The trace stays in the program's frame"
+        ),
+    )
     p.add_argument("--baseline", choices=("playback",), help="plain playback of the recorded path instead")
     p.add_argument("-o", "--output", required=True, metavar="TRACE", help="the trace to write (.npz)")
     p.add_argument("--metrics", metavar="JSON", help="write the replay metrics here")
@@ -185,13 +198,17 @@ def _replay(args: argparse.Namespace) -> int:
     env = Environment.load(args.env) if args.env else None
     with Stages(("replaying", "scoring"), enabled=not args.quiet) as bar:
         with bar.stage("replaying"):
-            trace = replay(program, env=env, arm=args.arm, baseline=args.baseline, seed=args.seed)
+            trace = replay(
+                program, env=env, arm=args.arm, place=args.place, baseline=args.baseline, seed=args.seed
+            )
         with bar.stage("scoring"):
             metrics = evaluate(trace, program)
             trace.save(args.output)
     if args.metrics:
         write_json(args.metrics, {"replay": metrics})
     print(f"{args.output}: {trace.t.size} samples, {trace.end}")
+    x, y, z, yaw = trace.place
+    print(f"  placed on {trace.arm} at ({x:.3f}, {y:.3f}, {z:.3f}) m, yaw {yaw:.1f} deg")
     print(_table({"replay": metrics}))
     return 0
 

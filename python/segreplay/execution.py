@@ -9,6 +9,7 @@ caller does not say :mod:`segreplay.replay_environment` and
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any, Literal
 
 import numpy as np
@@ -16,6 +17,7 @@ import numpy as np
 from . import _core
 from .arm_choice import choose_arm
 from .errors import DataError
+from .placement import from_core, parse_place, to_core
 from .program import TaskProgram
 from .replay_environment import resolve_environment
 from .trace import ReplayTrace
@@ -29,6 +31,7 @@ def replay(
     env: Any = None,
     arm: Literal["auto", "planar2", "spatial3"] = "auto",
     *,
+    place: str | Sequence[float] = "auto",
     baseline: Literal["playback"] | None = None,
     playback_stiffness: float = 2000.0,
     rigid: bool = False,
@@ -51,8 +54,15 @@ def replay(
         environment (:func:`segreplay.replay_environment.demonstrated_environment`).
     arm : {"auto", "planar2", "spatial3"}
         The simulated arm; it starts with its tip at the program's start pose.
-        ``"auto"`` (:func:`segreplay.arm_choice.choose_arm`): planar2 for a demonstration in the
+        ``"auto"`` (:func:`segreplay.arm_choice.choose_arm`): planar2 for a demonstration in an
         X–Z plane, spatial3 otherwise.
+    place : "auto" or (x, y, z[, yaw_deg])
+        Where the program (and ``env``, given in the program's frame) sits on the arm
+        (:mod:`segreplay.placement`): the program's origin in the arm's base frame, m, and a
+        yaw about z, degrees (spatial3 only); also the CLI's string ``"X,Y,Z[,YAW_DEG]"``.
+        ``"auto"`` (default): the identity when the whole path is inside the arm's
+        well-conditioned workspace, else the translation that keeps it deepest inside. The
+        trace stays in the program's frame and records the placement used (``trace.place``).
     baseline : {"playback"} or None
         ``"playback"`` plays the recorded path back under stiff position control
         (``playback_stiffness``, N/m) instead of the segmented replay.
@@ -78,8 +88,10 @@ def replay(
     Raises
     ------
     DataError
-        A malformed program or environment, an unknown arm or setting, a start
-        pose out of the arm's reach.
+        A malformed program or environment, an unknown arm or setting, a
+        malformed placement or a yaw for planar2, and a path the arm cannot
+        follow at the placement (checked along the whole path before anything
+        runs): ``unreachable at t=… s, (x, y, z) m: planar2 reaches … m``.
     """
     if not isinstance(program, TaskProgram):
         raise DataError(f"program: expected a TaskProgram, got {type(program).__name__}", "program")
@@ -87,8 +99,9 @@ def replay(
         raise DataError(f"baseline: expected 'playback' or None, got {baseline!r}", "baseline")
     environment = resolve_environment(env, program)
     env_d = environment.to_dict()
+    placement = parse_place(place)
     if arm == "auto":
-        arm = choose_arm(program)
+        arm = choose_arm(program, placement)
     out = _core.replay_program(
         program._program,
         arm,
@@ -101,6 +114,7 @@ def replay(
         integer(seed, "seed", lo=0, hi=SEED_MAX),
         float(playback_stiffness) if baseline == "playback" else None,
         dict(config),
+        to_core(placement),
     )
     mode = np.asarray(out["mode"], dtype=np.int64)
     return ReplayTrace(
@@ -120,4 +134,5 @@ def replay(
         arm=arm,
         env=env_d,
         baseline=baseline,
+        place=from_core(out["place"]),
     )

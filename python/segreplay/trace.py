@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from .errors import DataError
 from .fileio import atomic_path
+from .placement import IDENTITY, Place
 from .replay_environment import default_environment
 
 __all__ = ["MODES", "ReplayTrace"]
@@ -53,6 +54,10 @@ class ReplayTrace:
         The set-point position and feed-forward force.
     end : str
         Why the run ended; ``completed`` says whether it was the program's end.
+    place : (x, y, z, yaw_deg)
+        The placement the replay ran at (:mod:`segreplay.placement`): the
+        program's origin in the arm's base frame, m, and the yaw, degrees.
+        Every array above is in the program's frame.
     """
 
     t: Array
@@ -71,6 +76,7 @@ class ReplayTrace:
     arm: str = "planar2"
     env: dict[str, Any] = field(default_factory=default_environment)
     baseline: str | None = None
+    place: Place = IDENTITY
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write the trace as ``.npz`` (atomically); metadata as JSON inside."""
@@ -81,6 +87,7 @@ class ReplayTrace:
             "env": self.env,
             "baseline": self.baseline,
             "modes": list(MODES),
+            "place": {"offset": list(self.place[:3]), "yaw_deg": self.place[3]},
         }
         arrays = {k: getattr(self, k) for k in _ARRAYS}
         with atomic_path(path) as tmp:
@@ -110,8 +117,21 @@ class ReplayTrace:
             arm=str(meta["arm"]),
             env=dict(meta["env"]),
             baseline=meta.get("baseline"),
+            place=_place_of(meta.get("place")),
         )
 
     def as_dict(self) -> dict[str, Array]:
         """The arrays ``t, p, f`` (and the rest) as a mapping, for plotting."""
         return {k: getattr(self, k) for k in _ARRAYS}
+
+
+def _place_of(meta: Any) -> Place:
+    """The placement stored in a trace's metadata (the identity in a trace
+    written before placements were recorded)."""
+    if meta is None:
+        return IDENTITY
+    try:
+        x, y, z = (float(v) for v in meta["offset"])
+        return (x, y, z, float(meta["yaw_deg"]))
+    except (TypeError, KeyError, ValueError):
+        raise DataError(f"trace: malformed placement {meta!r:.60}", "place") from None

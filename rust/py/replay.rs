@@ -2,11 +2,12 @@
 //! arm in an environment (both as the core parsed them), the whole run in
 //! Rust with the GIL released; the trace comes back as NumPy arrays.
 
+use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use segreplay::control::SafetyLimits;
 use segreplay::model::JointVector;
-use segreplay::replay::{replay, start_pose, ReplayConfig, ReplayMode, ReplaySetup};
+use segreplay::replay::{prepare, replay, Place, Placement, ReplayConfig, ReplayMode, ReplaySetup, Workspace};
 use segreplay::rollout::RunEnd;
 use segreplay::sim::{MotorParams, Plant, PlantConfig, SensorConfig};
 
@@ -64,10 +65,12 @@ fn config_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<ReplayCon
     Ok(c)
 }
 
-/// Replays `program` on `arm` in `env`; returns the trace
-/// as a dict of arrays plus `end` (why it ended) and `completed`.
+/// Replays `program` on `arm` in `env` placed by `place` (`None`: the
+/// automatic placement; `(x, y, z, yaw)` in m and rad); returns the trace
+/// as a dict of arrays plus `end` (why it ended), `completed` and `place`
+/// (the placement used, `(x, y, z, yaw)`).
 #[pyfunction]
-#[pyo3(signature = (program, arm, env, rigid, feedback_ratio, force_noise, angle_noise, torque_noise, seed, playback_stiffness, config))]
+#[pyo3(signature = (program, arm, env, rigid, feedback_ratio, force_noise, angle_noise, torque_noise, seed, playback_stiffness, config, place=None))]
 #[allow(clippy::too_many_arguments)]
 fn replay_program<'py>(
     py: Python<'py>,
@@ -82,6 +85,7 @@ fn replay_program<'py>(
     seed: &Bound<'py, PyAny>,
     playback_stiffness: Option<f64>,
     config: &Bound<'py, PyDict>,
+    place: Option<[f64; 4]>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let seed: u64 = int_arg(py, seed, "seed")?;
     let program = program.inner.clone();
@@ -119,12 +123,32 @@ fn replay_program<'py>(
         },
         start_guess: None,
     };
-    let trace = py
+    let place = match place {
+        None => Place::Auto,
+        Some([x, y, z, yaw]) => Place::Fixed(Placement {
+            offset: Vector3::new(x, y, z),
+            yaw,
+        }),
+    };
+    let search = match mode {
+        ReplayMode::Program(cfg) => Some(cfg.search_distance),
+        ReplayMode::Playback { .. } => None,
+    };
+    let (trace, placement) = py
         .detach(|| {
-            let mut plant = Plant::new(model.clone(), plant_config)?;
-            let q0 = start_pose(&model, &program, setup.start_guess)?;
-            plant.reset(&q0, &JointVector::zeros())?;
-            replay(&mut plant, &model, &program, &setup, mode)
+            let ready = prepare(
+                &model,
+                arm,
+                &program,
+                place,
+                search,
+                &Workspace::default(),
+                setup.start_guess,
+            )?;
+            let mut plant = Plant::new(ready.arm.clone(), plant_config)?;
+            plant.reset(&ready.start, &JointVector::zeros())?;
+            let trace = replay(&mut plant, &ready.arm, &program, &setup, mode)?;
+            Ok::<_, segreplay::CoreError>((trace, ready.placement))
         })
         .py(py)?;
     let len = trace.len();
@@ -152,6 +176,8 @@ fn replay_program<'py>(
     };
     out.set_item("end", end)?;
     out.set_item("completed", completed)?;
+    let o = placement.offset;
+    out.set_item("place", (o.x, o.y, o.z, placement.yaw))?;
     Ok(out)
 }
 

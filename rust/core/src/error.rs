@@ -29,8 +29,8 @@ pub enum CoreError {
         got: String,
     },
     /// A task program's path leaves the arm's well-conditioned workspace at
-    /// its placement (`replay::check_reachable`): `"unreachable at t=2.310 s,
-    /// (0.812, 0.000, 0.105) m: planar2 reaches 0.20–0.72 m from its
+    /// its placement (`replay::check_reachable`): `"unreachable at t=3.511 s,
+    /// (0.652, 0.000, -0.001) m: planar2 reaches 0.17–0.72 m from its
     /// shoulder at (0.000, 0.000, 0.300) m"`. Times and points are the
     /// program's.
     #[error("unreachable at t={t:.3} s, ({:.3}, {:.3}, {:.3}) m: {reason}", point[0], point[1], point[2])]
