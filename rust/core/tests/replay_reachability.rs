@@ -98,3 +98,33 @@ fn a_run_the_arm_cannot_follow_ends_unreachable() {
     };
     assert!(why.starts_with("unreachable: "), "{why}");
 }
+
+/// A planar arm follows a path a few millimetres out of its plane (a
+/// tremor; its position control leaves y alone) and refuses one 1 cm out,
+/// naming the plane it reaches.
+#[test]
+fn planar2_follows_a_path_near_its_plane_and_refuses_one_off_it() {
+    let arm = ArmModel::planar2();
+    let ws = Workspace::default();
+    let identity = Place::Fixed(Placement::identity());
+    for (dy, ok) in [(0.003, true), (0.010, false)] {
+        let mut program = wipe(0.0, 0.10);
+        program.start_pose[1] += dy;
+        for s in &mut program.segments {
+            for p in &mut s.path.p {
+                p[1] += dy;
+            }
+        }
+        let got = prepare(&arm, "planar2", &program, identity, Some(0.05), &ws, None);
+        match got {
+            Ok(_) => assert!(ok, "{dy} m off the plane was accepted"),
+            Err(e) => {
+                assert!(!ok, "{e}");
+                assert!(
+                    e.to_string().ends_with("planar2 reaches only the plane y = 0.000 m"),
+                    "{e}"
+                );
+            }
+        }
+    }
+}

@@ -15,6 +15,11 @@ use nalgebra::Vector3;
 
 /// Inverse kinematics along the path: accept within this, m.
 const IK_TOLERANCE: f64 = 1e-3;
+/// A planar arm follows a point within this distance of its plane (its
+/// projection onto the plane), m: what the planar arm's position control
+/// leaves out of its plane (a tremor, a wobble of the hand); the start
+/// pose's old tolerance.
+pub const OFF_PLANE_TOLERANCE: f64 = 5e-3;
 
 /// Why a point is out of the well-conditioned workspace.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -53,8 +58,21 @@ pub fn walk(arm: &ArmModel, ws: &Workspace, points: &[PathPoint], guess: &JointV
         failure: None,
         start: None,
     };
+    let plane = planar_plane(arm);
     for (i, pt) in points.iter().enumerate() {
-        let Ok(next) = arm.inverse_kinematics(&pt.p, &q, options) else {
+        let target = match plane {
+            Some((origin, axis)) => {
+                let off = (pt.p - origin).dot(&axis);
+                if off.abs() > OFF_PLANE_TOLERANCE {
+                    out.margin = f64::NEG_INFINITY;
+                    out.failure = Some((i, Failure::NoPose));
+                    return out;
+                }
+                pt.p - axis * off
+            }
+            None => pt.p,
+        };
+        let Ok(next) = arm.inverse_kinematics(&target, &q, options) else {
             out.margin = f64::NEG_INFINITY;
             out.failure = Some((i, Failure::NoPose));
             return out;
@@ -74,6 +92,15 @@ pub fn walk(arm: &ArmModel, ws: &Workspace, points: &[PathPoint], guess: &JointV
         }
     }
     out
+}
+
+/// The plane a planar arm moves in (a point, the unit joint axis), `None`
+/// for an arm whose joints turn about different axes.
+fn planar_plane(arm: &ArmModel) -> Option<(Vector3<f64>, Vector3<f64>)> {
+    let kin = arm.kinematics(&JointVector::zeros());
+    let axis = kin.axis(0);
+    let planar = (0..arm.n()).all(|i| kin.axis(i).cross(&axis).norm() < 1e-9);
+    planar.then(|| (kin.origin(0), axis.normalize()))
 }
 
 /// The range of distances from the shoulder (the second-to-last joint, the
@@ -132,9 +159,9 @@ fn refusal(placed: &ArmModel, label: &str, ws: &Workspace, pt: &PathPoint, why: 
     let planar = (0..n).all(|i| kin.axis(i).cross(&axis).norm() < 1e-9);
     let (near, far) = reach_band(placed, ws);
     let off_plane = (pt.p - shoulder).dot(&axis);
-    let d = (pt.p - shoulder).norm();
+    let d = (pt.p - shoulder - if planar { axis * off_plane } else { Vector3::zeros() }).norm();
     let at = |v: &Vector3<f64>| format!("({:.3}, {:.3}, {:.3}) m", v.x, v.y, v.z);
-    let reason = if planar && off_plane.abs() > IK_TOLERANCE {
+    let reason = if planar && off_plane.abs() > OFF_PLANE_TOLERANCE {
         if axis.x.abs() < 1e-9 && axis.z.abs() < 1e-9 {
             format!("{label} reaches only the plane y = {:.3} m", shoulder.y)
         } else {
