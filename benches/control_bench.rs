@@ -2,7 +2,9 @@
 //! Cartesian impedance (kinematics, Jacobian, gravity) + joint-torque
 //! feedback (B₀ = B/5) + safety (limits and saturation). Budget: ≤ 1 µs, a
 //! thousandth of the control period (`benches/RESULTS.md` keeps the
-//! figures). Wired into `kernels.rs` as `control_bench::bench_controller`.
+//! figures); `adaptive_step` adds the contact's online surface following
+//! ([`NormalFollower`] and the gains turned onto its frame). Wired into
+//! `kernels.rs` as `control_bench::bench_controller`.
 
 use criterion::Criterion;
 use nalgebra::Vector3;
@@ -11,6 +13,7 @@ use segreplay::control::{
     TorqueFeedback,
 };
 use segreplay::model::{ArmModel, JointVector};
+use segreplay::replay::{FollowSettings, NormalFollower};
 use std::hint::black_box;
 
 /// The controller of `arm` at a pose with the elbow bent (`q = (…, 0.3,
@@ -56,6 +59,33 @@ pub fn bench_controller(c: &mut Criterion) {
         g.bench_function(format!("arm_controller_step/{name}"), |b| {
             b.iter(|| {
                 ctrl.step(black_box(&state), black_box(&setpoint), &mut out);
+                black_box(out.tau_motor)
+            })
+        });
+        // The same step with the online surface following of a contact:
+        // the normal estimate (friction along the sliding velocity removed),
+        // the constraint frame turned onto it, the gains rebuilt in it.
+        let settings = FollowSettings {
+            max_angle: 20f64.to_radians(),
+            time_constant: 0.03,
+            min_speed: 0.05,
+            min_force: 2.0,
+        };
+        let mut follower = NormalFollower::new(Vector3::z(), settings);
+        let (mut adapt, _, _) = controller_at_work(&arm);
+        let base = *adapt.impedance().gains();
+        let mut sliding = state;
+        sliding.force = Vector3::new(1.2, 0.0, -9.0);
+        let velocity = Vector3::new(0.1, 0.0, 0.017);
+        g.bench_function(format!("adaptive_step/{name}"), |b| {
+            b.iter(|| {
+                follower.update(1e-3, black_box(&sliding.force), black_box(&velocity));
+                let frame = follower.rotation() * base.frame();
+                let (k, d) = ((*base.stiffness()).into(), (*base.damping()).into());
+                if let Ok(turned) = ImpedanceGains::try_new(frame, k, d) {
+                    adapt.impedance_mut().set_gains(turned);
+                }
+                adapt.step(black_box(&sliding), black_box(&setpoint), &mut out);
                 black_box(out.tau_motor)
             })
         });

@@ -67,7 +67,12 @@ def replay(
         ``constrained_stiffness``, ``constrained_damping``,
         ``contact_damping_ratio``, ``force_integral_gain``,
         ``approach_speed_min``/``max``, ``search_distance``, ``lift_speed``,
-        ``lift_timeout``, ``blend_time``, ``f_on``, ``f_off``, ``dwell``).
+        ``lift_timeout``, ``blend_time``, ``f_on``, ``f_off``, ``dwell``;
+        following the surface met: ``follow_max_angle`` (deg, 20),
+        ``follow_time_constant`` (s, 0.03), ``follow_min_speed`` (m/s, 0.05),
+        ``follow_min_force`` (N, 2); the approach slowing near the expected
+        surface: ``approach_slow_distance`` (m, 0.03), ``approach_slow_speed``
+        (m/s, 0.02)).
 
     Returns
     -------

@@ -50,6 +50,12 @@ fn config_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<ReplayCon
             "f_on" => c.f_on = opt()?,
             "f_off" => c.f_off = opt()?,
             "dwell" => c.dwell = opt()?,
+            "follow_max_angle" => c.follow_max_angle = x()?,
+            "follow_time_constant" => c.follow_time_constant = x()?,
+            "follow_min_speed" => c.follow_min_speed = x()?,
+            "follow_min_force" => c.follow_min_force = x()?,
+            "approach_slow_distance" => c.approach_slow_distance = x()?,
+            "approach_slow_speed" => c.approach_slow_speed = x()?,
             other => {
                 return Err(data_error(
                     py,

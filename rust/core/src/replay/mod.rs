@@ -7,6 +7,7 @@
 mod execute;
 mod frame;
 mod interp;
+mod normal_follower;
 mod playback;
 mod program_replay;
 mod replay_config;
@@ -15,6 +16,7 @@ mod surface_tracker;
 
 pub use execute::{horizon, replay, start_pose, ReplayMode, ReplaySetup, MAX_REPLAY_TICKS};
 pub use frame::constraint_frame;
+pub use normal_follower::{FollowSettings, NormalFollower};
 pub use playback::{Playback, PLAYBACK_COMPLETE};
 pub use program_replay::{ProgramReplay, COMPLETE, NO_CONTACT, NO_LIFT_OFF};
 pub use replay_config::ReplayConfig;

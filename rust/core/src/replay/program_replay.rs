@@ -23,6 +23,7 @@
 //! Nothing here allocates per tick.
 
 use super::interp::{min_jerk, path_at, scalar_at};
+use super::normal_follower::{FollowSettings, NormalFollower};
 use super::replay_config::ReplayConfig;
 use super::segment_plan::{plan, SegmentPlan};
 use super::surface_tracker::SurfaceTracker;
@@ -52,6 +53,8 @@ const SURFACE_RESOLUTION: f64 = 5e-3;
 enum Phase {
     Free {
         offset: Vector3<f64>,
+        /// Demonstration time of the path, s (slowed near the expected surface).
+        tau: f64,
     },
     Approach {
         from: Vector3<f64>,
@@ -99,6 +102,8 @@ pub struct ProgramReplay {
     hints: [usize; 2],
     /// The felt surface of the current contact.
     surface: SurfaceTracker,
+    /// The followed normal of the current contact.
+    follower: NormalFollower,
 }
 
 impl ProgramReplay {
@@ -129,6 +134,7 @@ impl ProgramReplay {
                 SURFACE_MEMORY,
                 SURFACE_RESOLUTION,
             ),
+            follower: NormalFollower::new(Vector3::z(), follow_settings(&cfg)),
         })
     }
 
@@ -167,7 +173,8 @@ impl ProgramReplay {
     fn enter_free(&mut self, seg: usize, obs: &Observation, cmd: &mut Command<'_>) {
         let s = &self.program.segments[seg];
         let offset = obs.tip - Vector3::from(s.path.p[0]);
-        self.enter(seg, Phase::Free { offset }, obs, cmd);
+        let tau = s.t_start;
+        self.enter(seg, Phase::Free { offset, tau }, obs, cmd);
     }
 
     fn enter_contact(&mut self, seg: usize, obs: &Observation, cmd: &mut Command<'_>) {
@@ -177,6 +184,7 @@ impl ProgramReplay {
         let offset = free * (obs.tip - start);
         let p = &self.plans[seg];
         self.surface = SurfaceTracker::new(p.frame, p.constrained, obs.tip, SURFACE_MEMORY, SURFACE_RESOLUTION);
+        self.follower = NormalFollower::new(p.normal, follow_settings(&self.cfg));
         let phase = Phase::Contact {
             offset,
             anchor: obs.tip,
@@ -202,21 +210,45 @@ impl ProgramReplay {
         }
     }
 
-    /// The measured push along the inward normal of the current or next contact, N.
-    fn push(&self, obs: &Observation) -> f64 {
-        -obs.state.force.dot(&self.plans[self.seg].normal)
+    /// The outward normal of the current contact (followed) or of the next one, unit.
+    fn normal(&self) -> Vector3<f64> {
+        match self.phase {
+            Some(Phase::Contact { .. } | Phase::Lift { .. }) => self.follower.normal(),
+            _ => self.plans[self.seg].normal,
+        }
     }
 
-    fn free_tick(&mut self, offset: Vector3<f64>, obs: &Observation, cmd: &mut Command<'_>) -> Flow {
+    /// The measured push along the inward normal of the current or next contact, N.
+    fn push(&self, obs: &Observation) -> f64 {
+        -obs.state.force.dot(&self.normal())
+    }
+
+    /// The approach's largest speed into the surface near it, m/s.
+    fn slow_speed(&self) -> f64 {
+        let c = &self.cfg;
+        c.approach_slow_speed.clamp(c.approach_speed_min, c.approach_speed_max)
+    }
+
+    fn free_tick(&mut self, offset: Vector3<f64>, tau: f64, obs: &Observation, cmd: &mut Command<'_>) -> Flow {
+        let dt = self.last_t.map_or(0.0, |l| (obs.t - l).max(0.0));
+        let slow = self.slow_speed();
         let (s, p) = (&self.program.segments[self.seg], &self.plans[self.seg]);
-        let tau = self.tau(obs.t);
         let (x, v) = path_at(&s.path.t, &s.path.p, tau, &mut self.hints[0]);
         let (b, db) = min_jerk(obs.t - self.t0, self.cfg.blend_time);
+        let position = x + offset * (1.0 - b);
+        let rate = match p.approach {
+            Some(_) => approach_rate(&position, &v, p, self.cfg.approach_slow_distance, slow),
+            None => 1.0,
+        };
         cmd.setpoint = Setpoint {
-            position: x + offset * (1.0 - b),
-            velocity: v - offset * db,
+            position,
+            velocity: v * rate - offset * db,
             force: Vector3::zeros(),
         };
+        self.phase = Some(Phase::Free {
+            offset,
+            tau: tau + rate * dt,
+        });
         let t_end = s.t_end;
         if p.approach.is_some() {
             if self.hysteresis.mode() == ContactMode::Contact {
@@ -224,6 +256,12 @@ impl ProgramReplay {
             }
             if tau >= t_end {
                 let from = cmd.setpoint.position;
+                let speed = if self.cfg.approach_slow_distance > 0.0 {
+                    self.plans[self.seg].approach_speed.min(slow)
+                } else {
+                    self.plans[self.seg].approach_speed
+                };
+                self.plans[self.seg].approach_speed = speed;
                 self.enter(self.seg, Phase::Approach { from }, obs, cmd);
             }
         } else if tau >= t_end + SETTLE {
@@ -249,14 +287,24 @@ impl ProgramReplay {
         let path = &c.tangential_path;
         let (x, v) = path_at(&path.t, &path.p, tau, &mut self.hints[0]);
         let (b, db) = min_jerk(obs.t - self.t0, self.cfg.blend_time);
-        let free = free_projector(p);
-        let constrained = Matrix3::identity() - free;
         let dt = self.last_t.map_or(0.0, |l| (obs.t - l).max(0.0));
+        // Follow the surface met: turn the constraint frame onto the
+        // estimated normal (one constrained direction only; an edge keeps
+        // the program's frame).
+        let turn = if p.constrained == 1 {
+            self.follower.update(dt, &obs.state.force, &obs.tip_velocity);
+            self.follower.rotation()
+        } else {
+            Matrix3::identity()
+        };
+        let frame = turn * p.frame;
+        let free = projector(&frame, p.constrained);
+        let constrained = Matrix3::identity() - free;
         let limit = 0.5 * p.peak_force + 2.0;
         let prof = &c.force_profile;
         let mut force = Vector3::zeros();
         for (i, d) in c.constrained_directions.iter().enumerate().take(3) {
-            let d = Vector3::from(*d);
+            let d = turn * Vector3::from(*d);
             let row = prof.directions.get(i).map_or(&prof.force, |r| r);
             // The demonstrated push along −d, never below the contact
             // threshold while in contact (the executor must not lose a
@@ -270,10 +318,19 @@ impl ProgramReplay {
             force -= d * (wanted + integral[i]);
         }
         self.surface.update(dt, &obs.tip);
-        let along = free * (v - offset * db);
+        turn_gains(cmd, frame);
+        let along = free_projector(p) * (v - offset * db);
+        // Along the surface met: on one surface the followed plane (the
+        // demonstrated tangential velocity, lifted along the program's
+        // normal onto it); on an edge the tracker's fitted slope.
+        let velocity = if p.constrained == 1 {
+            onto_plane(&along, &p.normal, &self.follower.normal())
+        } else {
+            along + self.surface.follow(&along)
+        };
         cmd.setpoint = Setpoint {
             position: free * (x + offset * (1.0 - b)) + constrained * anchor,
-            velocity: along + self.surface.follow(&along),
+            velocity,
             force,
         };
         self.phase = Some(Phase::Contact {
@@ -312,8 +369,9 @@ impl Supervisor for ProgramReplay {
         let elapsed = obs.t - self.t0;
         let flow = match self.phase.unwrap_or(Phase::Free {
             offset: Vector3::zeros(),
+            tau: 0.0,
         }) {
-            Phase::Free { offset } => self.free_tick(offset, obs, cmd),
+            Phase::Free { offset, tau } => self.free_tick(offset, tau, obs, cmd),
             Phase::Approach { from } => {
                 let p = &self.plans[self.seg];
                 let dir = p.approach.unwrap_or(-p.normal);
@@ -345,7 +403,7 @@ impl Supervisor for ProgramReplay {
             }
             Phase::Contact { .. } => self.contact_tick(obs, cmd),
             Phase::Lift { from } => {
-                let n = self.plans[self.seg].normal;
+                let n = self.follower.normal();
                 cmd.setpoint = Setpoint::at(from + n * (self.cfg.lift_speed * elapsed));
                 cmd.setpoint.velocity = n * self.cfg.lift_speed;
                 if self.hysteresis.mode() == ContactMode::Free {
@@ -381,12 +439,57 @@ impl Supervisor for ProgramReplay {
 
 /// The projector onto a contact's free directions (`I` when free).
 fn free_projector(p: &SegmentPlan) -> Matrix3<f64> {
+    projector(&p.frame, p.constrained)
+}
+
+/// The projector onto the first `3 − constrained` columns of `frame`.
+fn projector(frame: &Matrix3<f64>, constrained: usize) -> Matrix3<f64> {
     let mut m = Matrix3::zeros();
-    for i in 0..3 - p.constrained {
-        let e = p.frame.column(i);
+    for i in 0..3 - constrained.min(3) {
+        let e = frame.column(i);
         m += e * e.transpose();
     }
     m
+}
+
+/// The follower's settings from the replay's.
+fn follow_settings(cfg: &ReplayConfig) -> FollowSettings {
+    FollowSettings {
+        max_angle: cfg.follow_max_angle.to_radians(),
+        time_constant: cfg.follow_time_constant,
+        min_speed: cfg.follow_min_speed,
+        min_force: cfg.follow_min_force,
+    }
+}
+
+/// The rate (≤ 1) at which a free path leading into a contact is run so that,
+/// within `distance` of the expected surface, the set-point (at `position`,
+/// path velocity `velocity`) moves into it no faster than `speed`.
+fn approach_rate(position: &Vector3<f64>, velocity: &Vector3<f64>, p: &SegmentPlan, distance: f64, speed: f64) -> f64 {
+    let height = (position - p.touch).dot(&p.normal);
+    let inward = -velocity.dot(&p.normal);
+    if distance > 0.0 && height < distance && inward > speed {
+        speed / inward
+    } else {
+        1.0
+    }
+}
+
+/// `v` moved along `nominal` into the plane orthogonal to `normal` (unit
+/// vectors less than 90° apart, as the follower keeps them).
+fn onto_plane(v: &Vector3<f64>, nominal: &Vector3<f64>, normal: &Vector3<f64>) -> Vector3<f64> {
+    v - nominal * (v.dot(normal) / nominal.dot(normal))
+}
+
+/// The contact's gains turned onto `frame` (same per-axis stiffness and damping).
+fn turn_gains(cmd: &mut Command<'_>, frame: Matrix3<f64>) {
+    let g = *cmd.controller.impedance().gains();
+    if *g.frame() == frame {
+        return;
+    }
+    if let Ok(turned) = ImpedanceGains::try_new(frame, (*g.stiffness()).into(), (*g.damping()).into()) {
+        cmd.controller.impedance_mut().set_gains(turned);
+    }
 }
 
 /// How the constrained directions of a contact are damped.

@@ -44,6 +44,22 @@ pub struct ReplayConfig {
     pub f_off: Option<f64>,
     /// Minimum dwell of the contact switch, s (`None`: the program's).
     pub dwell: Option<f64>,
+    /// Largest angle the followed contact normal may turn away from the
+    /// program's, degrees (0: the program's normal, no following).
+    pub follow_max_angle: f64,
+    /// Time constant of the followed normal's filter, s.
+    pub follow_time_constant: f64,
+    /// Sliding speed below which the followed normal is held, m/s (full
+    /// weight from twice this speed).
+    pub follow_min_speed: f64,
+    /// Push (friction removed) below which the followed normal is held, N.
+    pub follow_min_force: f64,
+    /// Within this distance of the expected surface (along the normal) the
+    /// approach into a contact slows down, m (0: no slow-down).
+    pub approach_slow_distance: f64,
+    /// The approach's largest speed into the surface there, m/s (clamped
+    /// to `[approach_speed_min, approach_speed_max]`).
+    pub approach_slow_speed: f64,
 }
 
 impl Default for ReplayConfig {
@@ -64,6 +80,12 @@ impl Default for ReplayConfig {
             f_on: None,
             f_off: None,
             dwell: None,
+            follow_max_angle: 20.0,
+            follow_time_constant: 0.03,
+            follow_min_speed: 0.05,
+            follow_min_force: 2.0,
+            approach_slow_distance: 0.03,
+            approach_slow_speed: 0.02,
         }
     }
 }
@@ -79,6 +101,10 @@ impl ReplayConfig {
             ("contact_damping_ratio", self.contact_damping_ratio),
             ("force_integral_gain", self.force_integral_gain),
             ("blend_time", self.blend_time),
+            ("follow_time_constant", self.follow_time_constant),
+            ("follow_min_speed", self.follow_min_speed),
+            ("follow_min_force", self.follow_min_force),
+            ("approach_slow_distance", self.approach_slow_distance),
         ];
         let positive = [
             ("approach_speed_min", self.approach_speed_min),
@@ -86,6 +112,7 @@ impl ReplayConfig {
             ("search_distance", self.search_distance),
             ("lift_speed", self.lift_speed),
             ("lift_timeout", self.lift_timeout),
+            ("approach_slow_speed", self.approach_slow_speed),
         ];
         for (name, v) in nonneg {
             if !(v.is_finite() && v >= 0.0) {
@@ -96,6 +123,13 @@ impl ReplayConfig {
             if !(v.is_finite() && v > 0.0) {
                 return Err(CoreError::data(name, None, format!("must be finite and > 0, got {v}")));
             }
+        }
+        if !(self.follow_max_angle.is_finite() && (0.0..=60.0).contains(&self.follow_max_angle)) {
+            return Err(CoreError::data(
+                "follow_max_angle",
+                None,
+                format!("must lie in [0, 60] degrees, got {}", self.follow_max_angle),
+            ));
         }
         if self.approach_speed_min > self.approach_speed_max {
             return Err(CoreError::data(

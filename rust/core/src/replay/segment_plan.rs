@@ -28,6 +28,9 @@ pub struct SegmentPlan {
     pub peak_force: f64,
     /// The contact's estimated stiffness along the normal, N/m (0 if free).
     pub stiffness: f64,
+    /// Where the contact (free: the next one) was demonstrated to begin,
+    /// a point of its expected surface, m (free, no contact next: the path's end).
+    pub touch: Vector3<f64>,
 }
 
 /// The plans of all segments of `program` (validated), with contact
@@ -58,6 +61,7 @@ pub fn plan(program: &TaskProgram, f_on: f64, speed: [f64; 2]) -> Vec<SegmentPla
                         approach_speed: speed[0],
                         peak_force: prof.force.iter().copied().fold(0.0, f64::max),
                         stiffness: if c.identified { c.stiffness_estimate } else { 0.0 },
+                        touch: Vector3::from(c.tangential_path.p[0]),
                     }
                 }
                 (None, next) => {
@@ -66,6 +70,9 @@ pub fn plan(program: &TaskProgram, f_on: f64, speed: [f64; 2]) -> Vec<SegmentPla
                         .map(|c| Vector3::from(c.normal))
                         .unwrap_or_else(Vector3::z);
                     let (dir, v) = approach_of(s, &normal);
+                    let touch = next
+                        .and_then(|n| n.contact.as_ref())
+                        .map_or(s.path.p[s.path.p.len() - 1], |c| c.tangential_path.p[0]);
                     SegmentPlan {
                         frame: Matrix3::identity(),
                         constrained: 0,
@@ -75,6 +82,7 @@ pub fn plan(program: &TaskProgram, f_on: f64, speed: [f64; 2]) -> Vec<SegmentPla
                         approach_speed: v.clamp(speed[0], speed[1]),
                         peak_force: 0.0,
                         stiffness: 0.0,
+                        touch: Vector3::from(touch),
                     }
                 }
             }
