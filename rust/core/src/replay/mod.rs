@@ -10,6 +10,7 @@
 mod execute;
 mod frame;
 mod interp;
+mod normal_follower;
 pub mod normal_path;
 mod path_points;
 mod placement;
@@ -25,6 +26,7 @@ mod workspace;
 
 pub use execute::{horizon, replay, start_pose, ReplayMode, ReplaySetup, MAX_REPLAY_TICKS};
 pub use frame::constraint_frame;
+pub use normal_follower::{FollowSettings, NormalFollower};
 pub use path_points::{path_points, PathPoint};
 pub use placement::{auto_placement, is_planar, Place, Placement, AUTO_GRID, AUTO_TOLERANCE};
 pub use playback::{Playback, PLAYBACK_COMPLETE};
