@@ -100,13 +100,16 @@ def test_strokes_in_every_direction_with_friction(seed: int) -> None:
     """Writing three words: the pen moves in every direction of the board, friction (μ 0.25)
     reverses with each stroke and a sideways force pushes off the sliding velocity. The normal is
     the plane the sliding path spans, fused with the push with its friction removed: every touch is
-    one identified contact with its normal within 3° and a stated standard error that covers it."""
+    one identified contact with its normal within 3° and a stated standard error that covers it.
+    The board is flat: no contact gets a ``normal_path`` (the push leans with each stroke, by 30-44°
+    once friction is removed along the velocity, and a replay would follow that lean)."""
     demo = ds.synthetic_writing(seed, words=3)
     program = sr.segment(demo)
     for (on, off, normal), seg in zip(_paired(program, demo.truth), program.contact_segments, strict=True):
         assert -0.05 <= on <= 0.05 and -0.05 <= off <= 0.05
         assert seg.identified and normal <= 3.0
         assert seg.normal_std_err_deg is not None and normal <= 3.0 * seg.normal_std_err_deg + 0.5
+        assert seg.normal_path is None
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])

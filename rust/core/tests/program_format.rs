@@ -61,10 +61,6 @@ fn round_trips_exactly() {
             .unwrap()
             .keys()
             .map(String::as_str)
-            // `normal_path` is optional (a turning normal); this program's
-            // contact gets one although it is on a plane: a known false
-            // positive of the 3° emission test (issue 11 note).
-            .filter(|k| *k != "normal_path")
             .collect();
         assert_eq!(
             seg,

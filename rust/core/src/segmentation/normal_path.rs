@@ -25,7 +25,10 @@
 //! [`NormalPathSettings::smoothing`] at the program's path samples. The
 //! segment gets a `normal_path` only when the normal really turns: some
 //! path normal lies more than [`NormalPathSettings::min_turn_deg`] from
-//! the segment's normal, so a planar contact's program is unchanged.
+//! the segment's normal, and when the place on the surface explains the
+//! turn (see [`explained_by_place`]): a tilt that friction or a bending pen
+//! gives the push turns with the stroke, not with the place, so a planar
+//! contact's program is unchanged.
 
 use super::path::kept;
 use super::vec::dot;
@@ -54,6 +57,16 @@ pub struct NormalPathSettings {
     /// far from the segment's normal, degrees (default 3; a plane's path
     /// normals stay within 0.6° of its normal on the simulated scenes).
     pub min_turn_deg: f64,
+    /// A `normal_path` is given only when the place on the surface explains
+    /// at least this share of the per-sample normals' tilt (`R²`, see
+    /// [`explained_by_place`]; default 0.9: exactly linear on a sphere or
+    /// a cylinder, measured 0.996–0.9999 on the `curved` scene, against at
+    /// most 0.3 for the strokes of `synthetic_writing` on a plane).
+    pub min_explained: f64,
+    /// Smallest spread of the contact's place (standard deviation along a
+    /// tangent direction, m) that tells how the normal turns with the place
+    /// (default 0.005: a sphere of 5 cm radius turns 6° over it).
+    pub min_place_spread: f64,
 }
 
 impl Default for NormalPathSettings {
@@ -66,6 +79,8 @@ impl Default for NormalPathSettings {
             min_push: 1.0,
             smoothing: 0.05,
             min_turn_deg: 3.0,
+            min_explained: 0.9,
+            min_place_spread: 0.005,
         }
     }
 }
@@ -92,6 +107,29 @@ fn without(a: &[f64; 3], along: &[f64; 3]) -> [f64; 3] {
     }
 }
 
+/// The velocity of the contact point `p − f/K` at sample `i` (central
+/// differences over `h` samples within `a..=b`) while the tool slides: at
+/// least `min_sliding_speed`, and within `max_climb` of the tangent plane
+/// of the push; `None` otherwise.
+fn sliding_velocity(
+    t: &[f64],
+    (p, f, k): (&[[f64; 3]], &[[f64; 3]], f64),
+    (a, b, h): (usize, usize, usize),
+    i: usize,
+    s: &NormalPathSettings,
+) -> Option<[f64; 3]> {
+    let (lo, hi) = (i.saturating_sub(h).max(a), (i + h).min(b));
+    let span = t[hi] - t[lo];
+    if hi == lo || span <= 0.0 {
+        return None;
+    }
+    let on_surface = |j: usize| sub(&p[j], &scale(&f[j], k.recip()));
+    let v = scale(&sub(&on_surface(hi), &on_surface(lo)), 1.0 / span);
+    let speed = dot(&v, &v).sqrt();
+    let climb = unit(&scale(&f[i], -1.0)).map_or(1.0, |u| dot(&u, &v).abs() / speed);
+    (speed >= s.min_sliding_speed && climb <= s.max_climb).then_some(v)
+}
+
 /// The friction-free push `g` of sample `i` (see the module docs) and its
 /// magnitude, or `None` where the tool does not slide or barely pushes.
 fn friction_free(
@@ -101,20 +139,9 @@ fn friction_free(
     i: usize,
     s: &NormalPathSettings,
 ) -> Option<([f64; 3], f64)> {
-    let (lo, hi) = (i.saturating_sub(h).max(a), (i + h).min(b));
-    let span = t[hi] - t[lo];
-    if hi == lo || span <= 0.0 {
-        return None;
-    }
-    let on_surface = |j: usize| sub(&p[j], &scale(&f[j], k.recip()));
-    let v = scale(&sub(&on_surface(hi), &on_surface(lo)), 1.0 / span);
+    let v = sliding_velocity(t, (p, f, k), (a, b, h), i, s)?;
     let speed = dot(&v, &v).sqrt();
-    let push = scale(&f[i], -1.0);
-    let climb = unit(&push).map_or(1.0, |u| dot(&u, &v).abs() / speed);
-    if speed < s.min_sliding_speed || climb > s.max_climb {
-        return None;
-    }
-    let g = without(&push, &v);
+    let g = without(&scale(&f[i], -1.0), &v);
     let m = dot(&g, &g).sqrt();
     // Weighted by the push and the speed (a faster slide tells the tangent better).
     (m >= s.min_push).then(|| (scale(&g, 1.0 / m), m * speed))
@@ -191,6 +218,12 @@ pub fn normal_path(
             unit(&sum)
         })
         .collect();
+    // The averaged normals the data tell (before the gaps are filled), at their places.
+    let measured: Vec<Option<([f64; 3], f64)>> = smooth.iter().map(|x| x.map(|x| (x, 1.0))).collect();
+    let places: Vec<[f64; 3]> = idx
+        .iter()
+        .map(|&i| sub(&p[i], &scale(&f[i], stiffness.recip())))
+        .collect();
     fill_gaps(&mut smooth)?;
     let n: Vec<[f64; 3]> = smooth.into_iter().flatten().collect();
     let cos_turn = s.min_turn_deg.to_radians().cos();
@@ -198,10 +231,116 @@ pub fn normal_path(
     if !turns || n.iter().any(|x| dot(x, normal) <= 0.0) {
         return None;
     }
-    Some(NormalPath {
+    let explained = explained_by_place(&measured, &places, normal, s.min_place_spread)?;
+    (explained >= s.min_explained).then(|| NormalPath {
         t: idx.iter().map(|&i| t[i]).collect(),
         n,
     })
+}
+
+/// The share of the per-sample normals' tilt that their position on the
+/// surface explains, `R²` in `0..=1` (`None` when fewer than four samples
+/// tell the normal).
+///
+/// A surface's normal is a function of the place on it, not of the time or
+/// the stroke's direction. On a sphere or a cylinder it is even linear in
+/// the place: `n = ±S (x − c)`, `S = I/r` or `(I − a aᵀ)/r`, so the tilt of
+/// the normal out of the segment's `normal` (its two tangent components) is
+/// exactly linear in the contact point's two tangent coordinates. A tilt
+/// that comes from the force and not from the surface (friction across the
+/// velocity, a compliant pen bending with the stroke, a sensor's tilt) turns
+/// with the stroke's direction, and the same place gets different tilts on
+/// different strokes: a linear field of the place explains little of it.
+/// Weighted least squares of each tangent component on `[1, u₁, u₂]`
+/// (weights as in the average; along the directions in which the place
+/// spreads by `min_spread`), `R² = 1 − Σ w r² / Σ w (tilt − mean)²`.
+fn explained_by_place(
+    each: &[Option<([f64; 3], f64)>],
+    places: &[[f64; 3]],
+    normal: &[f64; 3],
+    min_spread: f64,
+) -> Option<f64> {
+    // A tangent basis of the segment's normal.
+    let helper = if normal[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let e1 = unit(&without(&helper, normal))?;
+    let e2 = [
+        normal[1] * e1[2] - normal[2] * e1[1],
+        normal[2] * e1[0] - normal[0] * e1[2],
+        normal[0] * e1[1] - normal[1] * e1[0],
+    ];
+    // Per sample: the place's and the tilt's tangent coordinates, the weight.
+    let rows: Vec<([f64; 2], [f64; 2], f64)> = each
+        .iter()
+        .zip(places)
+        .filter_map(|(g, x)| {
+            let (g, w) = (*g)?;
+            Some(([dot(x, &e1), dot(x, &e2)], [dot(&g, &e1), dot(&g, &e2)], w))
+        })
+        .collect();
+    let wsum: f64 = rows.iter().map(|r| r.2).sum();
+    if rows.len() < 4 || wsum <= 0.0 {
+        return None;
+    }
+    let mean = |f: &dyn Fn(&([f64; 2], [f64; 2], f64)) -> [f64; 2]| {
+        let mut m = [0.0; 2];
+        for r in &rows {
+            let v = f(r);
+            m[0] += r.2 * v[0] / wsum;
+            m[1] += r.2 * v[1] / wsum;
+        }
+        m
+    };
+    let (mx, mg) = (mean(&|r| r.0), mean(&|r| r.1));
+    // The places' principal directions; only those along which the place
+    // spreads by `min_spread` (standard deviation) tell a slope. Along the
+    // others the place moves by the contact's compliance alone (a push
+    // that turns presses the tip sideways by f/K), which would "explain"
+    // any tilt by sub-millimetre moves, a radius of a millimetre.
+    let mut cov = nalgebra::Matrix2::<f64>::zeros();
+    for (x, _, w) in &rows {
+        let d = nalgebra::Vector2::new(x[0] - mx[0], x[1] - mx[1]);
+        cov += (*w / wsum) * d * d.transpose();
+    }
+    let eig = cov.symmetric_eigen();
+    let axes: Vec<nalgebra::Vector2<f64>> = (0..2)
+        .filter(|&k| eig.eigenvalues[k] >= min_spread * min_spread)
+        .map(|k| eig.eigenvectors.column(k).into_owned())
+        .collect();
+    if axes.is_empty() {
+        return None;
+    }
+    // Along the principal axes (centred, uncorrelated) each slope is its own
+    // least squares: cov(tilt, z) / var(z).
+    let z = |x: &[f64; 2], a: &nalgebra::Vector2<f64>| (x[0] - mx[0]) * a[0] + (x[1] - mx[1]) * a[1];
+    let slopes: Vec<[f64; 2]> = axes
+        .iter()
+        .map(|a| {
+            let (mut zg, mut zz) = ([0.0; 2], 0.0);
+            for (x, g, w) in &rows {
+                let zi = z(x, a);
+                zg[0] += w * zi * (g[0] - mg[0]);
+                zg[1] += w * zi * (g[1] - mg[1]);
+                zz += w * zi * zi;
+            }
+            [zg[0] / zz, zg[1] / zz]
+        })
+        .collect();
+    let (mut resid, mut total) = (0.0, 0.0);
+    for (x, g, w) in &rows {
+        let mut fit = mg;
+        for (a, sl) in axes.iter().zip(&slopes) {
+            let zi = z(x, a);
+            fit[0] += sl[0] * zi;
+            fit[1] += sl[1] * zi;
+        }
+        resid += w * ((g[0] - fit[0]).powi(2) + (g[1] - fit[1]).powi(2));
+        total += w * ((g[0] - mg[0]).powi(2) + (g[1] - mg[1]).powi(2));
+    }
+    (total > 0.0).then(|| (1.0 - resid / total).clamp(0.0, 1.0))
 }
 
 /// Fills each run of `None` from its neighbours: linearly between two
@@ -299,6 +438,84 @@ mod tests {
             normal_path(&t, &still, &f, (0, t.len() - 1), &[0.0, 0.0, 1.0], 20, &s),
             None
         );
+    }
+
+    /// Strokes back and forth at 0.1 m/s along x, 0.4 s each, starting at
+    /// x = 0; `tilt(forward)` is the push's lean across the velocity.
+    fn strokes(on_plane: bool, lean: f64) -> Run {
+        let (mut t, mut p, mut f, mut truth) = (vec![], vec![], vec![], vec![]);
+        for i in 0..2001 {
+            let ti = i as f64 * 1e-3;
+            let phase = ti / 0.4;
+            let forward = phase.floor() as i64 % 2 == 0;
+            let frac = phase - phase.floor();
+            let x = 0.04 * if forward { frac } else { 1.0 - frac };
+            let sign = if forward { 1.0 } else { -1.0 };
+            // On the arc the place is the angle θ = x / r (r = 0.15 m).
+            let theta = if on_plane { 0.0 } else { x / 0.15 - 0.13 };
+            let n = [theta.sin(), 0.0, theta.cos()];
+            let tangent = [sign * theta.cos(), 0.0, -sign * theta.sin()];
+            let across = [0.0, sign, 0.0];
+            let push = 10.0;
+            let on_tool: [f64; 3] = std::array::from_fn(|c| push * (n[c] - 0.3 * tangent[c] + lean * across[c]));
+            let r = if on_plane { 1e9 } else { 0.15 };
+            let place: [f64; 3] = if on_plane {
+                [x, 0.0, 0.0]
+            } else {
+                std::array::from_fn(|c| r * n[c] - [0.0, 0.0, r][c])
+            };
+            t.push(ti);
+            p.push(std::array::from_fn(|c| place[c] - on_tool[c] / 2e4));
+            f.push(scale(&on_tool, -1.0));
+            truth.push(n);
+        }
+        (t, p, f, truth)
+    }
+
+    #[test]
+    fn a_lean_that_turns_with_the_stroke_is_not_a_curved_surface() {
+        // A pen bending sideways with each stroke on a plane: the push leans
+        // 14° across the velocity, one way forward, the other way back.
+        let (t, p, f, _) = strokes(true, 0.25);
+        let s = NormalPathSettings::default();
+        let idx = kept(0, t.len() - 1, 20);
+        let each: Vec<_> = (0..t.len())
+            .map(|i| friction_free(&t, (&p, &f, 2e4), (0, t.len() - 1, 10), i, &s))
+            .collect();
+        // The averaged normals do lean by 14° (more than the 3° turn), ...
+        let leaning = idx.iter().filter_map(|&i| each[i]).filter(|(g, _)| g[2] < 0.99).count();
+        assert!(leaning > idx.len() / 2, "{leaning} of {}", idx.len());
+        // ... but the place does not explain it.
+        assert_eq!(
+            normal_path(&t, &p, &f, (0, t.len() - 1), &[0.0, 0.0, 1.0], 20, &s),
+            None
+        );
+    }
+
+    #[test]
+    fn wiping_back_and_forth_over_an_arc_keeps_its_normal_path() {
+        // The same strokes over the arc: the normal turns by 15° with the
+        // place, whichever way the tool slides. A small lean that reverses
+        // with the stroke (0.9°) is left in the residual; one of a third of
+        // the turn's spread (3°: R² 0.72) removes the path, and the contact
+        // is then followed online from its mean normal (a false path on a
+        // plane would override the follower: the test errs on that side).
+        for lean in [0.0, 0.015] {
+            let (t, p, f, truth) = strokes(false, lean);
+            let mean = [0.0, 0.0, 1.0];
+            let s = NormalPathSettings::default();
+            let np = normal_path(&t, &p, &f, (0, t.len() - 1), &mean, 20, &s).expect("the normal turns with the place");
+            let tilt_err =
+                np.t.iter()
+                    .zip(&np.n)
+                    .map(|(ti, n)| {
+                        let m = truth[(ti / 1e-3).round() as usize];
+                        // The turn about y (the lean adds a turn about x, across).
+                        (n[0].atan2(n[2]) - m[0].atan2(m[2])).abs().to_degrees()
+                    })
+                    .fold(0.0, f64::max);
+            assert!(tilt_err < 2.0, "lean {lean}: {tilt_err}°");
+        }
     }
 
     #[test]
