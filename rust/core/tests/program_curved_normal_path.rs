@@ -68,10 +68,27 @@ fn curved_normal_path_follows_the_true_normal() {
         );
         let worst = worst_angle(&run, &prog, 0.05);
         eprintln!("seed {seed}: {} contact segment(s), worst {worst:.3}°", contacts.len());
-        // The target is 2°; seed 1 measures 2.45° (1.17° on seed 0):
-        // not met there, so this checks 3° and prints the measured angle.
-        assert!(worst <= 3.0, "seed {seed}: worst {worst}°");
+        // The target: 2° (measured 0.85–1.16° on seeds 0–2).
+        assert!(worst <= 2.0, "seed {seed}: worst {worst}°");
     }
+}
+
+#[test]
+fn a_curved_contact_does_not_fake_a_stream_delay() {
+    // The teacher's streams are aligned. On a cylinder the push along the
+    // segment's fixed normal is not linear in the position, and the delay
+    // fit (which assumes a plane) once found −121 ms on seed 7 and corrected
+    // it, moving both boundaries by it: curved contacts are left out of it.
+    let run = run_teacher(&TeacherConfig::new(Scenario::Curved, 7)).unwrap();
+    let prog = segment(&run.t, &flat(&run.p), &flat(&run.f), &AnalysisSettings::default()).unwrap();
+    let d = prog.analysis.stream_delay;
+    assert!(d.is_none_or(|d| !d.corrected), "{d:?}");
+    let [t0, t1] = run.truth.contact_intervals[0];
+    let seg = prog.contact_segments().next().unwrap();
+    assert!(
+        (seg.t_start - t0).abs() <= 0.02 && (seg.t_end - t1).abs() <= 0.02,
+        "{seg:?}"
+    );
 }
 
 #[test]

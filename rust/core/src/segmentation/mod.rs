@@ -46,7 +46,7 @@ pub use settings::{AnalysisSettings, FreeSpaceModel};
 use crate::error::Result;
 use crate::estimation::impedance::{estimate_impedance, ImpedanceEstimate, Model};
 use crate::estimation::savgol::check_uniform;
-use crate::program::{AnalysisParams, Segment, Source, TaskProgram};
+use crate::program::{AnalysisParams, Segment, SegmentKind, Source, TaskProgram};
 use build::{contact_segment, free_segment, set_exits};
 use delay::{decide_delay, estimate_delay, shift_force};
 use detection::{magnitude, merge_gaps, quantile};
@@ -185,18 +185,6 @@ fn analyze_once(
             part.constraint = c;
         }
     }
-    // The streams' delay, on the parts against one surface.
-    let planar: Vec<((usize, usize), [f64; 3])> = parts
-        .iter()
-        .flatten()
-        .filter(|x| x.constraint.directions.len() == 1)
-        .map(|x| ((x.start, x.end), x.constraint.directions[0]))
-        .collect();
-    let delay = if with_delay {
-        estimate_delay(&rec, &r, &planar, s)
-    } else {
-        None
-    };
     // 6. The program.
     let step = ((1.0 / (s.path_rate * rec.dt)).round() as usize).max(1);
     let mut segments: Vec<Segment> = Vec::new();
@@ -221,6 +209,23 @@ fn analyze_once(
         segments.push(free_segment(t, &rec.p, prev, n - 1, step));
     }
     set_exits(&mut segments, det.f_on, det.f_off, s.dwell);
+    // The streams' delay, on the parts against one plane: one surface, and
+    // not a curved one (a segment with a `normal_path`: there the push
+    // along a fixed normal is not linear in the position).
+    let planar: Vec<((usize, usize), [f64; 3])> = parts
+        .iter()
+        .flatten()
+        .zip(segments.iter().filter(|x| x.kind == SegmentKind::Contact))
+        .filter(|(x, seg)| {
+            x.constraint.directions.len() == 1 && seg.contact.as_ref().is_some_and(|c| c.normal_path.is_none())
+        })
+        .map(|(x, _)| ((x.start, x.end), x.constraint.directions[0]))
+        .collect();
+    let delay = if with_delay {
+        estimate_delay(&rec, &r, &planar, s)
+    } else {
+        None
+    };
 
     let mut inside: Vec<f64> = contacts
         .iter()

@@ -19,14 +19,14 @@
 //! out, as are slow ones. While the tool sticks (at a stroke's reversal, while pressing)
 //! friction can point anywhere in its cone: those samples are left out, and
 //! as the tool does not move there, the surface under it does not turn
-//! either; the gaps are filled from their neighbours along the path.
+//! either; there the normal is taken from the place (below).
 //!
 //! The per-sample directions are averaged over a centred window of
 //! [`NormalPathSettings::smoothing`] at the program's path samples. The
 //! segment gets a `normal_path` only when the normal really turns: some
 //! path normal lies more than [`NormalPathSettings::min_turn_deg`] from
 //! the segment's normal, and when the place on the surface explains the
-//! turn (see [`explained_by_place`]): a tilt that friction or a bending pen
+//! turn (see [`place_field`]): a tilt that friction or a bending pen
 //! gives the push turns with the stroke, not with the place, so a planar
 //! contact's program is unchanged.
 
@@ -59,7 +59,7 @@ pub struct NormalPathSettings {
     pub min_turn_deg: f64,
     /// A `normal_path` is given only when the place on the surface explains
     /// at least this share of the per-sample normals' tilt (`R²`, see
-    /// [`explained_by_place`]; default 0.9: exactly linear on a sphere or
+    /// [`place_field`]; default 0.9: exactly linear on a sphere or
     /// a cylinder, measured 0.996–0.9999 on the `curved` scene, against at
     /// most 0.3 for the strokes of `synthetic_writing` on a plane).
     pub min_explained: f64,
@@ -205,7 +205,7 @@ pub fn normal_path(
         .collect();
     let idx = kept(a, b, step);
     // The force-weighted mean direction over the centred window at each kept sample.
-    let mut smooth: Vec<Option<[f64; 3]>> = idx
+    let smooth: Vec<Option<[f64; 3]>> = idx
         .iter()
         .map(|&i| {
             let (lo, hi) = (i.saturating_sub(w).max(a), (i + w).min(b));
@@ -218,29 +218,80 @@ pub fn normal_path(
             unit(&sum)
         })
         .collect();
-    // The averaged normals the data tell (before the gaps are filled), at their places.
+    // The averaged normals the data tell, at their places.
     let measured: Vec<Option<([f64; 3], f64)>> = smooth.iter().map(|x| x.map(|x| (x, 1.0))).collect();
     let places: Vec<[f64; 3]> = idx
         .iter()
         .map(|&i| sub(&p[i], &scale(&f[i], stiffness.recip())))
         .collect();
-    fill_gaps(&mut smooth)?;
-    let n: Vec<[f64; 3]> = smooth.into_iter().flatten().collect();
+    let field = place_field(&measured, &places, normal, s.min_place_spread)?;
+    if field.explained < s.min_explained {
+        return None;
+    }
+    // Where the tool does not slide (pressing, at a reversal, slowing to
+    // lift off) the data tell no normal, but the place still does: the
+    // field at the tool's place (exact to first order on a sphere or a
+    // cylinder, where the surface turns under a slowly moving tool).
+    let n: Vec<[f64; 3]> = smooth
+        .iter()
+        .zip(&places)
+        .map(|(m, x)| m.unwrap_or_else(|| field.normal_at(x)))
+        .collect();
     let cos_turn = s.min_turn_deg.to_radians().cos();
     let turns = n.iter().any(|x| dot(x, normal) < cos_turn);
     if !turns || n.iter().any(|x| dot(x, normal) <= 0.0) {
         return None;
     }
-    let explained = explained_by_place(&measured, &places, normal, s.min_place_spread)?;
-    (explained >= s.min_explained).then(|| NormalPath {
+    Some(NormalPath {
         t: idx.iter().map(|&i| t[i]).collect(),
         n,
     })
 }
 
-/// The share of the per-sample normals' tilt that their position on the
-/// surface explains, `R²` in `0..=1` (`None` when fewer than four samples
-/// tell the normal).
+/// The normal as a linear field of the place on the surface (see
+/// [`place_field`]).
+struct PlaceField {
+    /// The segment's normal and a tangent basis of it.
+    frame: [[f64; 3]; 3],
+    /// The mean place and the mean tilt (tangent coordinates).
+    mean_place: [f64; 2],
+    mean_tilt: [f64; 2],
+    /// The principal directions of the place, with the tilt's slope along each.
+    axes: Vec<([f64; 2], [f64; 2])>,
+    /// The share of the tilt's variance the place explains, `R²`.
+    explained: f64,
+}
+
+impl PlaceField {
+    fn tangent(&self, x: &[f64; 3]) -> [f64; 2] {
+        [dot(x, &self.frame[1]), dot(x, &self.frame[2])]
+    }
+
+    /// The tilt (tangent coordinates) the field gives at the place with
+    /// tangent coordinates `u`.
+    fn tilt(&self, u: &[f64; 2]) -> [f64; 2] {
+        let mut tilt = self.mean_tilt;
+        for (a, sl) in &self.axes {
+            let z = (u[0] - self.mean_place[0]) * a[0] + (u[1] - self.mean_place[1]) * a[1];
+            tilt[0] += sl[0] * z;
+            tilt[1] += sl[1] * z;
+        }
+        tilt
+    }
+
+    /// The unit normal the field gives at place `x`.
+    fn normal_at(&self, x: &[f64; 3]) -> [f64; 3] {
+        let [n, e1, e2] = self.frame;
+        let [g1, g2] = self.tilt(&self.tangent(x));
+        let g0 = (1.0 - g1 * g1 - g2 * g2).max(0.0).sqrt();
+        unit(&std::array::from_fn(|c| g0 * n[c] + g1 * e1[c] + g2 * e2[c])).unwrap_or(n)
+    }
+}
+
+/// The normal's tilt fitted as a linear field of the place on the surface,
+/// with the share of the measured normals' tilt that the place explains
+/// (`R²` in `0..=1`); `None` when fewer than four samples tell the normal,
+/// or the place spreads by less than `min_spread` in every direction.
 ///
 /// A surface's normal is a function of the place on it, not of the time or
 /// the stroke's direction. On a sphere or a cylinder it is even linear in
@@ -254,12 +305,12 @@ pub fn normal_path(
 /// Weighted least squares of each tangent component on `[1, u₁, u₂]`
 /// (weights as in the average; along the directions in which the place
 /// spreads by `min_spread`), `R² = 1 − Σ w r² / Σ w (tilt − mean)²`.
-fn explained_by_place(
+fn place_field(
     each: &[Option<([f64; 3], f64)>],
     places: &[[f64; 3]],
     normal: &[f64; 3],
     min_spread: f64,
-) -> Option<f64> {
+) -> Option<PlaceField> {
     // A tangent basis of the segment's normal.
     let helper = if normal[0].abs() < 0.9 {
         [1.0, 0.0, 0.0]
@@ -329,43 +380,24 @@ fn explained_by_place(
             [zg[0] / zz, zg[1] / zz]
         })
         .collect();
+    let mut field = PlaceField {
+        frame: [*normal, e1, e2],
+        mean_place: mx,
+        mean_tilt: mg,
+        axes: axes.iter().map(|a| [a[0], a[1]]).zip(slopes).collect(),
+        explained: 0.0,
+    };
     let (mut resid, mut total) = (0.0, 0.0);
     for (x, g, w) in &rows {
-        let mut fit = mg;
-        for (a, sl) in axes.iter().zip(&slopes) {
-            let zi = z(x, a);
-            fit[0] += sl[0] * zi;
-            fit[1] += sl[1] * zi;
-        }
+        let fit = field.tilt(x);
         resid += w * ((g[0] - fit[0]).powi(2) + (g[1] - fit[1]).powi(2));
         total += w * ((g[0] - mg[0]).powi(2) + (g[1] - mg[1]).powi(2));
     }
-    (total > 0.0).then(|| (1.0 - resid / total).clamp(0.0, 1.0))
-}
-
-/// Fills each run of `None` from its neighbours: linearly between two
-/// (renormalised), constant before the first and after the last known
-/// value. `None` when nothing is known.
-fn fill_gaps(x: &mut [Option<[f64; 3]>]) -> Option<()> {
-    let known: Vec<usize> = (0..x.len()).filter(|&i| x[i].is_some()).collect();
-    let (first, last) = (*known.first()?, *known.last()?);
-    for i in 0..x.len() {
-        if x[i].is_some() {
-            continue;
-        }
-        x[i] = if i < first {
-            x[first]
-        } else if i > last {
-            x[last]
-        } else {
-            let k = known.partition_point(|&j| j < i);
-            let (j0, j1) = (known[k - 1], known[k]);
-            let (u, v) = (x[j0]?, x[j1]?);
-            let r = (i - j0) as f64 / (j1 - j0) as f64;
-            unit(&std::array::from_fn(|c| u[c] * (1.0 - r) + v[c] * r))
-        };
+    if total <= 0.0 {
+        return None;
     }
-    Some(())
+    field.explained = (1.0 - resid / total).clamp(0.0, 1.0);
+    Some(field)
 }
 
 #[cfg(test)]
@@ -516,16 +548,5 @@ mod tests {
                     .fold(0.0, f64::max);
             assert!(tilt_err < 2.0, "lean {lean}: {tilt_err}°");
         }
-    }
-
-    #[test]
-    fn gaps_are_filled_from_their_neighbours() {
-        let mut x = vec![None, Some([1.0, 0.0, 0.0]), None, Some([0.0, 1.0, 0.0]), None];
-        fill_gaps(&mut x).unwrap();
-        let h = 0.5f64.sqrt();
-        assert_eq!(x[0], Some([1.0, 0.0, 0.0]));
-        assert!((x[2].unwrap()[0] - h).abs() < 1e-15 && (x[2].unwrap()[1] - h).abs() < 1e-15);
-        assert_eq!(x[4], Some([0.0, 1.0, 0.0]));
-        assert_eq!(fill_gaps(&mut [None, None]), None);
     }
 }
