@@ -126,9 +126,17 @@ pub fn contact_segment(
     }
     let normal = dirs[0];
     // A single surface whose normal turns along the path (a curved part).
-    let normal_path = (dirs.len() == 1)
+    let curved = (dirs.len() == 1)
         .then(|| normal_path(t, p, f, (a, b), &normal, step, &NormalPathSettings::default()))
         .flatten();
+    // On a curved part the contact's stiffness is the still tool's (see
+    // `CurvedContact`), when it was told.
+    let (mut stiffness, mut stiffness_interval) = (con.stiffness.clone(), con.stiffness_interval);
+    if let Some((k, ci)) = curved.as_ref().and_then(|c| c.stiffness) {
+        stiffness[0] = k;
+        stiffness_interval = Some(ci);
+    }
+    let normal_path = curved.map(|c| c.path);
     // The force pushed into each surface (along minus its direction).
     let series: Vec<Vec<f64>> = dirs.iter().map(|d| f.iter().map(|x| -dot(x, d)).collect()).collect();
     let path = decimate_path(t, p, a, b, step);
@@ -140,13 +148,13 @@ pub fn contact_segment(
         exit: ExitCondition::PathEnd,
         contact: Some(ContactData {
             normal,
-            stiffness_estimate: con.stiffness[0],
-            direction_stiffness: con.stiffness.clone(),
+            stiffness_estimate: stiffness[0],
+            direction_stiffness: stiffness,
             constrained_directions: dirs,
             identified: con.identified,
             unidentified_reason: con.reason.clone(),
             normal_std_err_deg: Some(con.normal_se_deg.clamp(0.0, 90.0)),
-            stiffness_interval: con.stiffness_interval,
+            stiffness_interval,
             force_profile: decimate_force(t, &series, a, b, step),
             tangential_path,
             normal_path,

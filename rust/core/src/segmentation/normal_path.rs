@@ -148,16 +148,19 @@ fn friction_free(
 }
 
 /// The contact's stiffness, N/m, from the samples `a..=b` where the tool
-/// stands still (`ṗ = ḟ/K`, least squares; central differences over `h`
-/// samples); infinite (no correction) when they do not tell it.
+/// stands still (`ṗ = ḟ/K`, least squares of the compliance `1/K`; central
+/// differences over `h` samples), and its 95 % confidence interval from the
+/// fit's residuals (neighbouring differences share samples: the variance
+/// is widened by the `2h + 1` samples each spans); infinite (no correction)
+/// and no interval when they do not tell it.
 fn compliance_stiffness(
     t: &[f64],
     p: &[[f64; 3]],
     f: &[[f64; 3]],
     (a, b, h): (usize, usize, usize),
     still: f64,
-) -> f64 {
-    let (mut vf, mut ff) = (0.0, 0.0);
+) -> (f64, Option<[f64; 2]>) {
+    let mut pairs: Vec<([f64; 3], [f64; 3])> = Vec::new();
     for i in a..=b {
         let (lo, hi) = (i.saturating_sub(h).max(a), (i + h).min(b));
         let span = t[hi] - t[lo];
@@ -168,16 +171,39 @@ fn compliance_stiffness(
         if dot(&v, &v).sqrt() >= still {
             continue;
         }
-        let df = scale(&sub(&f[hi], &f[lo]), 1.0 / span);
-        vf += dot(&v, &df);
-        ff += dot(&df, &df);
+        pairs.push((v, scale(&sub(&f[hi], &f[lo]), 1.0 / span)));
     }
+    let vf: f64 = pairs.iter().map(|(v, df)| dot(v, df)).sum();
+    let ff: f64 = pairs.iter().map(|(_, df)| dot(df, df)).sum();
     let c = vf / ff;
-    if c.is_finite() && c > 0.0 {
-        c.recip()
-    } else {
-        f64::INFINITY
+    if !(c.is_finite() && c > 0.0) {
+        return (f64::INFINITY, None);
     }
+    let rss: f64 = pairs
+        .iter()
+        .map(|(v, df)| {
+            let e = sub(v, &scale(df, c));
+            dot(&e, &e)
+        })
+        .sum();
+    let dof = (3 * pairs.len()).saturating_sub(1) as f64;
+    let se = ((2 * h + 1) as f64 * rss / dof / ff).sqrt();
+    let (lo, hi) = (c - 1.96 * se, c + 1.96 * se);
+    let interval = (se.is_finite() && lo > 0.0).then(|| [hi.recip(), lo.recip()]);
+    (c.recip(), interval)
+}
+
+/// A contact on a curved part: its normal along the path, and the contact's
+/// stiffness with its 95 % interval (N/m) where the tool stood still long
+/// enough to tell it. A window's stiffness along the segment's fixed
+/// normal is not the contact's there: sliding over the curve moves the
+/// tool along that normal by the part's sagitta at a steady push.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurvedContact {
+    /// The normal along the path.
+    pub path: NormalPath,
+    /// The contact's stiffness and its 95 % interval, N/m.
+    pub stiffness: Option<(f64, [f64; 2])>,
 }
 
 /// The normal along the path of the contact over samples `a..=b` (`f` with
@@ -192,14 +218,14 @@ pub fn normal_path(
     normal: &[f64; 3],
     step: usize,
     s: &NormalPathSettings,
-) -> Option<NormalPath> {
+) -> Option<CurvedContact> {
     if b <= a {
         return None;
     }
     let dt = (t[b] - t[a]) / (b - a) as f64;
     let samples = |seconds: f64| ((seconds / dt).round() as usize).max(1);
     let (h, w) = (samples(s.velocity_half_window), samples(s.smoothing));
-    let stiffness = compliance_stiffness(t, p, f, (a, b, h), s.still_speed);
+    let (stiffness, interval) = compliance_stiffness(t, p, f, (a, b, h), s.still_speed);
     let each: Vec<Option<([f64; 3], f64)>> = (a..=b)
         .map(|i| friction_free(t, (p, f, stiffness), (a, b, h), i, s))
         .collect();
@@ -242,9 +268,12 @@ pub fn normal_path(
     if !turns || n.iter().any(|x| dot(x, normal) <= 0.0) {
         return None;
     }
-    Some(NormalPath {
-        t: idx.iter().map(|&i| t[i]).collect(),
-        n,
+    Some(CurvedContact {
+        path: NormalPath {
+            t: idx.iter().map(|&i| t[i]).collect(),
+            n,
+        },
+        stiffness: interval.map(|x| (stiffness, x)),
     })
 }
 
@@ -441,7 +470,14 @@ mod tests {
         let (t, p, f, truth) = arc(0.15, 0.3);
         let mean = [0.0, 0.0, 1.0];
         let s = NormalPathSettings::default();
-        let np = normal_path(&t, &p, &f, (0, t.len() - 1), &mean, 20, &s).expect("the normal turns by 23°");
+        let curved = normal_path(&t, &p, &f, (0, t.len() - 1), &mean, 20, &s).expect("the normal turns by 23°");
+        // The contact's stiffness, from the still press (2 → 10 N), within its interval.
+        let (k, [lo, hi]) = curved.stiffness.expect("the press tells the stiffness");
+        assert!(
+            (k / 2e4 - 1.0).abs() < 0.02 && lo <= 2e4 && 2e4 <= hi,
+            "{k} in [{lo}, {hi}]"
+        );
+        let np = curved.path;
         for (ti, n) in np.t.iter().zip(&np.n) {
             let i = (ti / 1e-3).round() as usize;
             let err = dot(n, &truth[i]).min(1.0).acos().to_degrees();
@@ -536,7 +572,9 @@ mod tests {
             let (t, p, f, truth) = strokes(false, lean);
             let mean = [0.0, 0.0, 1.0];
             let s = NormalPathSettings::default();
-            let np = normal_path(&t, &p, &f, (0, t.len() - 1), &mean, 20, &s).expect("the normal turns with the place");
+            let np = normal_path(&t, &p, &f, (0, t.len() - 1), &mean, 20, &s)
+                .expect("the normal turns with the place")
+                .path;
             let tilt_err =
                 np.t.iter()
                     .zip(&np.n)
