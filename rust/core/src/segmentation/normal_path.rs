@@ -317,6 +317,10 @@ impl PlaceField {
     }
 }
 
+/// One sample of [`place_field`]: the place's and the tilt's tangent
+/// coordinates, and the weight.
+type Row = ([f64; 2], [f64; 2], f64);
+
 /// The normal's tilt fitted as a linear field of the place on the surface,
 /// with the share of the measured normals' tilt that the place explains
 /// (`R²` in `0..=1`); `None` when fewer than four samples tell the normal,
@@ -353,7 +357,7 @@ fn place_field(
         normal[0] * e1[1] - normal[1] * e1[0],
     ];
     // Per sample: the place's and the tilt's tangent coordinates, the weight.
-    let rows: Vec<([f64; 2], [f64; 2], f64)> = each
+    let rows: Vec<Row> = each
         .iter()
         .zip(places)
         .filter_map(|(g, x)| {
@@ -365,7 +369,7 @@ fn place_field(
     if rows.len() < 4 || wsum <= 0.0 {
         return None;
     }
-    let mean = |f: &dyn Fn(&([f64; 2], [f64; 2], f64)) -> [f64; 2]| {
+    let mean = |f: &dyn Fn(&Row) -> [f64; 2]| {
         let mut m = [0.0; 2];
         for r in &rows {
             let v = f(r);
