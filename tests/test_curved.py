@@ -177,15 +177,15 @@ def test_flat_programs_have_no_normal_path() -> None:
 def test_replay_follows_the_cylinder(curved: tuple[sr.Demonstration, TaskProgram], scale: float) -> None:
     """The demonstrated cylinder: completed, force error ≤ 10 %, no loss. Its
     radius ±20 % about the same axis (the surface 3 cm higher or lower under
-    the wipe) still completes; the issue's 0 losses there is not met yet
-    (1–2 losses at the touch-down, measured on seeds 4, 21, 41)."""
+    the wipe): completed, no loss (the force error there is not a target:
+    measured 7-14 % on seeds 4, 21, 41 and 101)."""
     _, program = curved
     env = {"surfaces": [_cylinder(RADIUS * scale)]}
     trace = sr.replay(program, env=env)
     m = sr.evaluate(trace, program)
     assert m["completed"], m
+    assert m["contact_losses"] == 0, m
     if scale == 1.0:
-        assert m["contact_losses"] == 0, m
         assert m["force_rms_error_rel"] <= 0.10, m
 
 

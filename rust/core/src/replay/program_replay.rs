@@ -287,7 +287,7 @@ impl ProgramReplay {
         let tau = self.tau(obs.t);
         // A curved part: the frame turns with the normal along the path, and
         // the free directions follow the demonstrated path itself.
-        let turn = normal_path::turn_at(c, tau);
+        let turn = normal_path::turn_at(c, normal_path::place_time(&s.path.t, &s.path.p, tau, &obs.tip));
         let path = if turn.is_some() { &s.path } else { &c.tangential_path };
         let (x, v) = path_at(&path.t, &path.p, tau, &mut self.hints[0]);
         let (b, db) = min_jerk(obs.t - self.t0, self.cfg.blend_time);
@@ -330,7 +330,11 @@ impl ProgramReplay {
         // velocity, lifted along the program's normal onto it); on an edge
         // the tracker's fitted slope.
         let velocity = if turn.is_some() {
-            free * (v - offset * db)
+            // The constrained axes damp the velocity relative to the
+            // demonstrated one: sliding over the curve at `v` along a normal
+            // off by θ is `v sin θ` into it, which a damping against zero
+            // would push back on (`d v sin θ`, N at 0.2 m/s and 1°).
+            free * (v - offset * db) + constrained * v
         } else {
             let along = free_projector(p) * (v - offset * db);
             if p.constrained == 1 {
