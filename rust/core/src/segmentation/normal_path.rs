@@ -23,12 +23,13 @@
 //!
 //! The per-sample directions are averaged over a centred window of
 //! [`NormalPathSettings::smoothing`] at the program's path samples. The
-//! segment gets a `normal_path` only when the normal really turns: some
-//! path normal lies more than [`NormalPathSettings::min_turn_deg`] from
-//! the segment's normal, and when the place on the surface explains the
-//! turn (see [`place_field`]): a tilt that friction or a bending pen
-//! gives the push turns with the stroke, not with the place, so a planar
-//! contact's program is unchanged.
+//! segment gets a `normal_path` only when the place on the surface
+//! explains the averaged normals' turn (see [`place_field`]): a tilt that
+//! friction or a bending pen gives the push turns with the stroke, not
+//! with the place, so a planar contact's program is unchanged. The path's
+//! normals are then the field of the place fitted to the per-sample
+//! directions (exact on a sphere or a cylinder), given when some lies more
+//! than [`NormalPathSettings::min_turn_deg`] from the segment's normal.
 
 use super::path::kept;
 use super::vec::dot;
@@ -254,15 +255,17 @@ pub fn normal_path(
     if field.explained < s.min_explained {
         return None;
     }
-    // Where the tool does not slide (pressing, at a reversal, slowing to
-    // lift off) the data tell no normal, but the place still does: the
-    // field at the tool's place (exact to first order on a sphere or a
-    // cylinder, where the surface turns under a slowly moving tool).
-    let n: Vec<[f64; 3]> = smooth
-        .iter()
-        .zip(&places)
-        .map(|(m, x)| m.unwrap_or_else(|| field.normal_at(x)))
-        .collect();
+    // The normals along the path: the field of the place fitted to the
+    // per-sample normals (all of them, each at its own place). Unlike the
+    // windowed averages it is not biased where the speed changes within a
+    // window (at a stroke's reversal the faster samples pull a time average
+    // towards the middle of the stroke: 1.1–1.2° on the `curved` scene,
+    // against 0.10–0.12° for the field), and it gives the normal where the
+    // tool does not slide (pressing, at a reversal, slowing to lift off)
+    // from the place alone.
+    let all_places: Vec<[f64; 3]> = (a..=b).map(|i| sub(&p[i], &scale(&f[i], stiffness.recip()))).collect();
+    let fitted = place_field(&each, &all_places, normal, s.min_place_spread)?;
+    let n: Vec<[f64; 3]> = places.iter().map(|x| fitted.normal_at(x)).collect();
     let cos_turn = s.min_turn_deg.to_radians().cos();
     let turns = n.iter().any(|x| dot(x, normal) < cos_turn);
     if !turns || n.iter().any(|x| dot(x, normal) <= 0.0) {
