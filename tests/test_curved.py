@@ -7,6 +7,7 @@ the analytic geometry or the simulated scene's ground truth."""
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 from typing import Any
 
@@ -212,3 +213,61 @@ def test_evaluate_scores_along_the_normal_at_the_contact_point(
     assert np.mean(total[touching] >= radial[touching] * math.sqrt(1 + mu * mu) * (1 - 1e-3)) > 0.1
     m = sr.evaluate(trace, program, env=env)
     assert m["force_rms_error_rel"] <= 0.10, m
+
+
+def test_demonstrated_environment_is_the_cylinder(curved: tuple[sr.Demonstration, TaskProgram]) -> None:
+    """Without ``env`` the replay runs on the demonstrated environment as the program knows it: on
+    a curved contact, the cylinder fitted to its path and ``normal_path`` (the scene's: outside,
+    axis y, radius 0.15 m; measured 0.1497-0.1499 m and 0.2-0.4 mm from the axis on four seeds).
+    Replayed there it completes without a loss, its force error (scored on the true cylinder)
+    within 10 %."""
+    _, program = curved
+    (surface,) = sr.replay_environment.demonstrated_environment(program)["surfaces"]
+    assert surface["shape"] == "cylinder" and surface["side"] == "outside"
+    axis = np.asarray(surface["axis"])
+    assert abs(axis @ np.array([0.0, 1.0, 0.0])) >= math.cos(math.radians(2.0))
+    assert abs(surface["radius"] - RADIUS) <= 0.01 * RADIUS
+    off = np.asarray(surface["center"]) - np.asarray(CENTER)
+    assert np.linalg.norm(off - (off @ axis) * axis) <= 2e-3
+    k = program.contact_segments[0].stiffness_interval
+    assert k is not None and k[0] <= surface["stiffness"] <= k[1]
+    trace = sr.replay(program)
+    m = sr.evaluate(trace, program, env={"surfaces": [_cylinder()]})
+    assert m["completed"] and m["contact_losses"] == 0 and m["force_rms_error_rel"] <= 0.10, m
+
+
+def _sphere_segment(template: sr.program.Segment, side: str) -> tuple[sr.program.Segment, np.ndarray]:
+    """A contact wiping a figure eight over a sphere of radius 0.2 m centred at (0.4, 0, 0.3)
+    (the bottom of a bowl inside, the top of a ball outside): its path on the surface and its
+    analytic normals, out of the surface into the free space."""
+    centre = np.array([0.4, 0.0, 0.3])
+    t = np.linspace(0.0, 4.0, 201)
+    a, b = 0.4 * np.sin(np.pi * t / 2.0), 0.25 * np.sin(np.pi * t)
+    d = np.stack([np.sin(a), np.sin(b), np.cos(a) * np.cos(b)], axis=1)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    if side == "inside":
+        d = d * np.array([1.0, 1.0, -1.0])
+    x = centre + 0.2 * d
+    n = d if side == "outside" else -d
+    mean = n.mean(axis=0) / np.linalg.norm(n.mean(axis=0))
+    seg = dataclasses.replace(
+        template,
+        path=sr.program.Path(t, x),
+        normal=mean,
+        normal_path=sr.program.NormalPath(t, n),
+    )
+    return seg, centre
+
+
+@pytest.mark.parametrize("side", ["inside", "outside"])
+def test_a_sphere_is_fitted_from_its_path_and_normals(
+    curved: tuple[sr.Demonstration, TaskProgram], side: str
+) -> None:
+    """A path spreading in two directions over a sphere, with the sphere's own normals: the fit is
+    that sphere (shape, side, centre and radius), against the analytic geometry."""
+    from segreplay.curved_fit import fit_curved_surface
+
+    seg, centre = _sphere_segment(curved[1].contact_segments[0], side)
+    fit = fit_curved_surface(seg)
+    assert fit is not None and fit["shape"] == "sphere" and fit["side"] == side, fit
+    assert abs(fit["radius"] - 0.2) <= 1e-9 and np.linalg.norm(np.asarray(fit["center"]) - centre) <= 1e-9

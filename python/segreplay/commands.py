@@ -172,7 +172,8 @@ def register_replay(sub: Any) -> None:
             "the replay environment ('segreplay schema environment'; a surface's stiffness, damping "
             f"and friction default to {DEFAULT_STIFFNESS:g} N/m, {DEFAULT_DAMPING:g} N·s/m, "
             f"μ {DEFAULT_FRICTION:g}). Default: the demonstrated one, from the program (a plane per "
-            f"constrained direction, with the estimated stiffness, {DEFAULT_STIFFNESS:g} N/m where "
+            "constrained direction, or the sphere or cylinder a curved contact slid on, with the "
+            f"estimated stiffness, {DEFAULT_STIFFNESS:g} N/m where "
             f"not identified, {DEFAULT_DAMPING:g} N·s/m and μ {DEFAULT_FRICTION:g})"
         ),
     )

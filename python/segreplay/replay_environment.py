@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from .curved_fit import fit_curved_surface
 from .errors import DataError
 from .linalg import unit
 from .program import TaskProgram
@@ -43,16 +44,33 @@ def default_environment() -> dict[str, Any]:
 def demonstrated_environment(program: TaskProgram) -> dict[str, Any]:
     """The environment the program was demonstrated in, as far as it knows it.
 
-    One plane per constrained direction of each contact segment, through the
-    tool's position at the segment's force onset, with the estimated stiffness
-    along that direction (``DEFAULT_STIFFNESS`` when the constraint was not
-    identified). Damping and friction are not estimated: ``DEFAULT_DAMPING``
-    and ``DEFAULT_FRICTION``. Planes within 5° and 5 mm of one already found
-    are the same surface.
+    A contact segment on a curved part (one with a ``normal_path``) gives the
+    sphere or cylinder it slid on (:func:`segreplay.curved_fit.fit_curved_surface`:
+    shape, side, centre, axis and radius from its path and normals). Every
+    other gives one plane per constrained direction, through the tool's
+    position at the segment's force onset. Each surface has the estimated
+    stiffness along its direction (``DEFAULT_STIFFNESS`` when the constraint
+    was not identified). Damping and friction are not estimated:
+    ``DEFAULT_DAMPING`` and ``DEFAULT_FRICTION``. Planes within 5° and 5 mm
+    of one already found are the same surface, as are curved ones of the same
+    shape and side whose radii and axes (or centres) agree within 5 mm and 5°.
     """
     planes: list[dict[str, Any]] = []
     for s in program.contact_segments:
         assert s.constrained_directions is not None and s.direction_stiffness is not None
+        stiffness0 = float(s.direction_stiffness[0])
+        curved = fit_curved_surface(s)
+        if curved is not None:
+            if not any(_same_curved(curved, q) for q in planes):
+                planes.append(
+                    curved
+                    | {
+                        "stiffness": stiffness0 if s.identified and stiffness0 > 0 else DEFAULT_STIFFNESS,
+                        "damping": DEFAULT_DAMPING,
+                        "friction": DEFAULT_FRICTION,
+                    }
+                )
+            continue
         point = s.path.p[0]
         for d, k in zip(s.constrained_directions, s.direction_stiffness, strict=True):
             n = unit(d)
@@ -76,6 +94,19 @@ def demonstrated_environment(program: TaskProgram) -> dict[str, Any]:
                 }
             )
     return Environment.from_dict({"surfaces": planes}).to_dict() if planes else default_environment()
+
+
+def _same_curved(a: dict[str, Any], b: dict[str, Any]) -> bool:
+    """Two fitted spheres or cylinders are one surface (see :func:`demonstrated_environment`)."""
+    if a["shape"] != b.get("shape") or a["side"] != b.get("side") or abs(a["radius"] - b["radius"]) > 5e-3:
+        return False
+    d = np.asarray(a["center"]) - np.asarray(b["center"])
+    if a["shape"] == "sphere":
+        return float(np.linalg.norm(d)) <= 5e-3
+    axis_a, axis_b = unit(np.asarray(a["axis"])), unit(np.asarray(b["axis"]))
+    if abs(float(axis_a @ axis_b)) < np.cos(np.radians(5.0)):
+        return False
+    return float(np.linalg.norm(d - (d @ axis_a) * axis_a)) <= 5e-3
 
 
 def resolve_environment(env: Any, program: TaskProgram | None = None) -> Environment:
