@@ -68,7 +68,7 @@ fn curved_normal_path_follows_the_true_normal() {
         );
         let worst = worst_angle(&run, &prog, 0.05);
         eprintln!("seed {seed}: {} contact segment(s), worst {worst:.3}°", contacts.len());
-        // The target: 2° (measured 0.85–1.16° on seeds 0–2).
+        // The target: 2° (measured 0.07–0.11° on seeds 0–2).
         assert!(worst <= 2.0, "seed {seed}: worst {worst}°");
     }
 }
