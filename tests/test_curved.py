@@ -16,6 +16,7 @@ import pytest
 
 import segreplay as sr
 from segreplay.program import TaskProgram
+from segreplay.segmentation import default_settings
 from segreplay.surface_geometry import distance_normal
 
 #: The ``curved`` scenario's cylinder (DESIGN: the outside of a rod along y, its top at (0.40, 0, 0)).
@@ -271,3 +272,22 @@ def test_a_sphere_is_fitted_from_its_path_and_normals(
     fit = fit_curved_surface(seg)
     assert fit is not None and fit["shape"] == "sphere" and fit["side"] == side, fit
     assert abs(fit["radius"] - 0.2) <= 1e-9 and np.linalg.norm(np.asarray(fit["center"]) - centre) <= 1e-9
+
+
+def test_normal_path_settings_are_settable_recorded_and_checked(
+    curved: tuple[sr.Demonstration, TaskProgram],
+) -> None:
+    """The normal path's settings are one group of the analysis settings: settable (a turn
+    threshold above the cylinder's ±22° leaves the contact without a ``normal_path``), recorded in
+    the program's ``analysis`` block, and a bad or unknown one is refused naming it."""
+    demo, program = curved
+    assert program.analysis.settings is not None
+    assert program.analysis.settings["normal_path"] == default_settings()["normal_path"]
+    strict = sr.segment(demo, settings={"normal_path": {"min_turn_deg": 60.0}})
+    assert all(s.normal_path is None for s in strict.contact_segments)
+    assert strict.analysis.settings is not None
+    assert strict.analysis.settings["normal_path"]["min_turn_deg"] == 60.0
+    with pytest.raises(sr.DataError, match=r"normal_path\.min_explained"):
+        sr.segment(demo, settings={"normal_path": {"min_explained": 1.5}})
+    with pytest.raises(sr.DataError, match="min_turn"):
+        sr.segment(demo, settings={"normal_path": {"min_turn": 3.0}})

@@ -39,6 +39,7 @@ pub use constraint::PartConstraint;
 pub use coplanar::pool_coplanar;
 pub use detection::{detect, Detection};
 pub use free_space::{BiasSource, FreeSpaceForce};
+pub use normal_path::NormalPathSettings;
 pub use parts::{Part, PartCtx, Windows};
 pub use recording::Recording;
 pub use settings::{AnalysisSettings, FreeSpaceModel};
@@ -201,6 +202,7 @@ fn analyze_once(
                 (part.start, part.end),
                 &part.constraint,
                 step,
+                &s.normal_path,
             ));
         }
         prev = contact_parts.last().map_or(a, |x| x.end);

@@ -33,10 +33,13 @@
 
 use super::path::kept;
 use super::vec::dot;
+use crate::error::{CoreError, Result};
 use crate::program::NormalPath;
+use serde::{Deserialize, Serialize};
 
-/// The settings of the normal along the path.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The settings of the normal along the path (`AnalysisSettings::normal_path`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default, deny_unknown_fields)]
 pub struct NormalPathSettings {
     /// Half-width of the central difference giving the velocity, s (default 0.01).
     pub velocity_half_window: f64,
@@ -68,6 +71,47 @@ pub struct NormalPathSettings {
     /// tangent direction, m) that tells how the normal turns with the place
     /// (default 0.005: a sphere of 5 cm radius turns 6° over it).
     pub min_place_spread: f64,
+}
+
+impl NormalPathSettings {
+    /// Checks every setting; the error names it (`normal_path.…`).
+    pub fn check(&self) -> Result<()> {
+        let s = self;
+        let positive = [
+            ("velocity_half_window", s.velocity_half_window),
+            ("min_sliding_speed", s.min_sliding_speed),
+            ("still_speed", s.still_speed),
+            ("smoothing", s.smoothing),
+            ("min_turn_deg", s.min_turn_deg),
+            ("min_place_spread", s.min_place_spread),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(CoreError::data(
+                    format!("normal_path.{name}"),
+                    None,
+                    format!("must be finite and > 0, got {v}"),
+                ));
+            }
+        }
+        if !(s.min_push.is_finite() && s.min_push >= 0.0) {
+            return Err(CoreError::data(
+                "normal_path.min_push",
+                None,
+                format!("must be finite and >= 0, got {}", s.min_push),
+            ));
+        }
+        for (name, v) in [("max_climb", s.max_climb), ("min_explained", s.min_explained)] {
+            if !(v.is_finite() && v > 0.0 && v < 1.0) {
+                return Err(CoreError::data(
+                    format!("normal_path.{name}"),
+                    None,
+                    format!("must be in (0, 1), got {v}"),
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Default for NormalPathSettings {

@@ -10,6 +10,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::normal_path::NormalPathSettings;
 use crate::error::{CoreError, Result};
 use crate::estimation::impedance::ImpedanceConfig;
 
@@ -195,6 +196,10 @@ pub struct AnalysisSettings {
     /// (50 N·s/m on 20 kN/m: 2.5 ms), and a shorter delay moves the
     /// boundaries by less than their own resolution.
     pub delay_min: f64,
+    /// The normal along the path of a contact on a curved part (its own
+    /// group: speeds, windows and the test that the place explains the
+    /// turn).
+    pub normal_path: NormalPathSettings,
 }
 
 impl Default for AnalysisSettings {
@@ -242,6 +247,7 @@ impl Default for AnalysisSettings {
             force_delay: None,
             delay_max: 0.25,
             delay_min: 0.005,
+            normal_path: NormalPathSettings::default(),
         }
     }
 }
@@ -335,7 +341,7 @@ impl AnalysisSettings {
                 return Err(CoreError::data("force_bias", None, "non-finite value"));
             }
         }
-        Ok(())
+        s.normal_path.check()
     }
 
     /// The settings as JSON (every field).
