@@ -3,7 +3,7 @@
 //! between two contact segments (a change of the constrained set).
 
 use super::constraint::PartConstraint;
-use super::normal_path::{normal_path, NormalPathSettings};
+use super::normal_path::{normal_path, NormalPathSettings, SensorNoise};
 use super::path::{decimate_force, decimate_path, tangential};
 use super::vec::dot;
 use super::windows::Constraint;
@@ -111,7 +111,7 @@ pub fn contact_segment(
     (a, b): (usize, usize),
     con: &PartConstraint,
     step: usize,
-    curved_settings: &NormalPathSettings,
+    (curved_settings, noise): (&NormalPathSettings, SensorNoise),
 ) -> Segment {
     let len = (b - a + 1) as f64;
     let mean_f: [f64; 3] = std::array::from_fn(|j| f[a..=b].iter().map(|x| x[j]).sum::<f64>() / len);
@@ -128,7 +128,7 @@ pub fn contact_segment(
     let normal = dirs[0];
     // A single surface whose normal turns along the path (a curved part).
     let curved = (dirs.len() == 1)
-        .then(|| normal_path(t, p, f, (a, b), &normal, step, curved_settings))
+        .then(|| normal_path(t, p, f, (a, b), &normal, step, curved_settings, noise))
         .flatten();
     // On a curved part the contact's stiffness is the still tool's (see
     // `CurvedContact`), when it was told.
