@@ -128,7 +128,7 @@ pub fn contact_segment(
     let normal = dirs[0];
     // A single surface whose normal turns along the path (a curved part).
     let curved = (dirs.len() == 1)
-        .then(|| normal_path(t, p, f, (a, b), &normal, step, curved_settings, noise))
+        .then(|| normal_path(t, p, f, (a, b), &normal, step, (curved_settings, noise)))
         .flatten();
     // On a curved part the contact's stiffness is the still tool's (see
     // `CurvedContact`), when it was told.

@@ -252,7 +252,8 @@ fn compliance_stiffness(
     let ff: f64 = pairs.iter().map(|(_, df)| dot(df, df)).sum();
     let told = ff - noise_share;
     let share = noise_share / ff;
-    if !(told >= 0.25 * ff) {
+    let enough = told >= 0.25 * ff;
+    if !enough {
         return (f64::INFINITY, None, share);
     }
     let c = vf / told;
@@ -297,8 +298,7 @@ pub fn normal_path(
     (a, b): (usize, usize),
     normal: &[f64; 3],
     step: usize,
-    s: &NormalPathSettings,
-    noise: SensorNoise,
+    (s, noise): (&NormalPathSettings, SensorNoise),
 ) -> Option<CurvedContact> {
     if b <= a {
         return None;
@@ -582,7 +582,8 @@ mod tests {
         let (t, p, f, truth) = arc(0.15, 0.3);
         let mean = [0.0, 0.0, 1.0];
         let s = NormalPathSettings::default();
-        let curved = normal_path(&t, &p, &f, (0, t.len() - 1), &mean, 20, &s, QUIET).expect("the normal turns by 23°");
+        let curved =
+            normal_path(&t, &p, &f, (0, t.len() - 1), &mean, 20, (&s, QUIET)).expect("the normal turns by 23°");
         // The contact's stiffness, from the still press (2 → 10 N), within its interval.
         let (k, [lo, hi]) = curved.stiffness.expect("the press tells the stiffness");
         assert!(
@@ -609,13 +610,13 @@ mod tests {
         let f: Vec<[f64; 3]> = t.iter().map(|_| [3.0, 0.0, -10.0]).collect();
         let s = NormalPathSettings::default();
         assert_eq!(
-            normal_path(&t, &p, &f, (0, t.len() - 1), &[0.0, 0.0, 1.0], 20, &s, QUIET),
+            normal_path(&t, &p, &f, (0, t.len() - 1), &[0.0, 0.0, 1.0], 20, (&s, QUIET)),
             None
         );
         // Not sliding at all: nothing is known.
         let still = vec![[0.0, 0.0, -5e-4]; t.len()];
         assert_eq!(
-            normal_path(&t, &still, &f, (0, t.len() - 1), &[0.0, 0.0, 1.0], 20, &s, QUIET),
+            normal_path(&t, &still, &f, (0, t.len() - 1), &[0.0, 0.0, 1.0], 20, (&s, QUIET)),
             None
         );
     }
@@ -703,7 +704,7 @@ mod tests {
         assert!(leaning > idx.len() / 2, "{leaning} of {}", idx.len());
         // ... but the place does not explain it.
         assert_eq!(
-            normal_path(&t, &p, &f, (0, t.len() - 1), &[0.0, 0.0, 1.0], 20, &s, QUIET),
+            normal_path(&t, &p, &f, (0, t.len() - 1), &[0.0, 0.0, 1.0], 20, (&s, QUIET)),
             None
         );
     }
@@ -720,7 +721,7 @@ mod tests {
             let (t, p, f, truth) = strokes(false, lean);
             let mean = [0.0, 0.0, 1.0];
             let s = NormalPathSettings::default();
-            let np = normal_path(&t, &p, &f, (0, t.len() - 1), &mean, 20, &s, QUIET)
+            let np = normal_path(&t, &p, &f, (0, t.len() - 1), &mean, 20, (&s, QUIET))
                 .expect("the normal turns with the place")
                 .path;
             let tilt_err =
