@@ -432,30 +432,18 @@ def test_a_press_without_strokes(seed: int) -> None:
     assert m["force_rms_error_rel"] <= 0.10, m
 
 
-#: (seed, wobble) of the tremor cases whose normal is known to be wrong (see the test).
-_TREMOR_NORMAL_KNOWN_BAD = {(1, 3e-5), (1, 1e-4)}
-
-
 @pytest.mark.parametrize("wobble", [1e-5, 3e-5, 1e-4, 3e-4])
 @pytest.mark.parametrize("seed", range(4))
-def test_a_press_with_a_tremor(request: pytest.FixtureRequest, seed: int, wobble: float) -> None:
+def test_a_press_with_a_tremor(seed: int, wobble: float) -> None:
     """A press whose sideways wobble is a tremor of 10–300 µm (a few position-noise levels at the
     small end): the tangential rows of K then carry creep friction, and the top singular vector of K
-    was such a row — normals 29–63° off on 4 of these 16 cases. Now a press's normal is the push's
-    response uᵀK, kept only where the data pin its tilt (else the push direction). Measured before
-    c76c173: normal 0.03–4.6° (within the 5° agreement of segments), one contact; the replay presses
-    without loss. With the datasets' stream of c76c173, 14 of the 16 cases are 0.12–2.9° off and two
-    are not: seed 1 at 30 µm (34.7°) and 100 µm (36.5°), as far off as the old failure, so the fix does not
-    hold on every draw. Those two are strict expected failures (an XPASS fails the run) until the
-    segmentation is fixed for them."""
+    was such a row — normals 29–63° off on 4 of these 16 cases. A press's normal is the push's
+    response uᵀK, kept only where the data pin its tilt (else the push direction). Seed 1 at 30 and
+    100 µm still came out as an edge 35–37° off the push: the stuck bristle made the tangential rows
+    as stiff as the surface. Without sliding a second stiff direction is not taken for a surface
+    (an edge is found by sliding along it): the 16 cases are 0.1–2.8° off, one contact each, and
+    the replay presses without loss."""
     from segreplay.scoring import segmentation_scores
-
-    if (seed, wobble) in _TREMOR_NORMAL_KNOWN_BAD:
-        request.applymarker(
-            pytest.mark.xfail(
-                strict=True, reason="normal 35-37 degrees off with the datasets stream of c76c173"
-            )
-        )
 
     demo = synthetic_contact_task(seed=seed, strokes=0, lateral_amplitude=wobble)
     program = sr.segment(demo)

@@ -328,6 +328,15 @@ fn pooled_fit(r: &PoolInput, span: (usize, usize), s: &PoolSettings, allow_slidi
     };
     let mut soft_shown = true; // the direction after the accepted ones is confidently soft
     for c in (1..=nr.min(3)).rev() {
+        // Without sliding, a second stiff direction cannot be told from
+        // stiction: the stuck tool's bristle makes the tangential rows of K
+        // as stiff as a surface's (a tremor of 30–100 µm on a press read as
+        // an edge 35° off the push). A press is one surface, along its push
+        // unless the data pin the normal (below); an edge is found by
+        // sliding along it.
+        if c >= 2 && !sliding {
+            continue;
+        }
         let dirs = candidate(c);
         let stiff: Vec<f64> = dirs.iter().map(|x| quad(&k, x)).collect();
         let top = stiff.iter().fold(0.0f64, |m, &x| m.max(x));
