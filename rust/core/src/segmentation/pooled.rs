@@ -140,13 +140,14 @@ impl FitErrors {
 }
 
 /// The samples of `a..=b` (less the margin) that enter the fit, each with
-/// its force `g` (bias removed; friction removed when sliding).
+/// its force `g` (bias removed; friction removed when sliding), whether
+/// they are the sliding ones, and whether the tool slid at all.
 fn samples(
     r: &PoolInput,
     (a, b): (usize, usize),
     s: &PoolSettings,
     allow_sliding: bool,
-) -> (Vec<usize>, Vec<[f64; 3]>, bool) {
+) -> (Vec<usize>, Vec<[f64; 3]>, bool, bool) {
     let (lo, hi) = if b >= a + 2 * s.margin + 4 * s.correlation {
         (a + s.margin, b - s.margin)
     } else {
@@ -167,7 +168,8 @@ fn samples(
             sp >= slide_min && gn > 0.0 && dot(&r.v[i], &gi).abs() <= s.slide_across_max * sp * gn
         })
         .collect();
-    if allow_sliding && sliding.len() >= 4 * s.correlation.max(1) {
+    let slid = sliding.len() >= 4 * s.correlation.max(1);
+    if allow_sliding && slid {
         let forces = sliding
             .iter()
             .map(|&i| {
@@ -177,11 +179,11 @@ fn samples(
                 std::array::from_fn(|c| gi[c] - along * vh[c])
             })
             .collect();
-        (sliding, forces, true)
+        (sliding, forces, true, true)
     } else {
         let idx: Vec<usize> = (lo..=hi).collect();
         let forces = idx.iter().map(|&i| g(i)).collect();
-        (idx, forces, false)
+        (idx, forces, false, slid)
     }
 }
 
@@ -224,7 +226,7 @@ struct Fit {
 }
 
 fn pooled_fit(r: &PoolInput, span: (usize, usize), s: &PoolSettings, allow_sliding: bool) -> Option<Fit> {
-    let (idx, g, sliding) = samples(r, span, s, allow_sliding);
+    let (idx, g, sliding, slid) = samples(r, span, s, allow_sliding);
     let n = idx.len();
     if r.excited.is_empty() || n < 5.max(2 * s.correlation) {
         return None;
@@ -328,13 +330,13 @@ fn pooled_fit(r: &PoolInput, span: (usize, usize), s: &PoolSettings, allow_slidi
     };
     let mut soft_shown = true; // the direction after the accepted ones is confidently soft
     for c in (1..=nr.min(3)).rev() {
-        // Without sliding, a second stiff direction cannot be told from
-        // stiction: the stuck tool's bristle makes the tangential rows of K
-        // as stiff as a surface's (a tremor of 30–100 µm on a press read as
-        // an edge 35° off the push). A press is one surface, along its push
-        // unless the data pin the normal (below); an edge is found by
-        // sliding along it.
-        if c >= 2 && !sliding {
+        // Where the tool never slid, a second stiff direction cannot be
+        // told from stiction: the stuck tool's bristle makes the tangential
+        // rows of K as stiff as a surface's (a tremor of 30–100 µm on a
+        // press read as an edge 35° off the push). A press is one surface,
+        // along its push unless the data pin the normal (below); an edge is
+        // found by sliding along it.
+        if c >= 2 && !slid {
             continue;
         }
         let dirs = candidate(c);
