@@ -188,10 +188,7 @@ fn analyze_once(
     }
     // 6. The program.
     let step = ((1.0 / (s.path_rate * rec.dt)).round() as usize).max(1);
-    let noise = normal_path::SensorNoise {
-        position: (rec.position_noise.iter().map(|x| x * x).sum::<f64>() / 3.0).sqrt(),
-        force: det.noise,
-    };
+    let noise = normal_path::SensorNoise { force: det.noise };
     let mut segments: Vec<Segment> = Vec::new();
     let mut prev = 0usize;
     for (&(a, _), contact_parts) in contacts.iter().zip(&parts) {

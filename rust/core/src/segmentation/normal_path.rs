@@ -200,13 +200,10 @@ fn friction_free(
     (m >= s.min_push).then(|| (scale(&g, 1.0 / m), m * speed))
 }
 
-/// The sensors' noise, standard deviations per component: position, m, and
-/// force, N (the recording's own estimates).
+/// The sensors' noise the fits account for (the recording's own estimate).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SensorNoise {
-    /// Position, m.
-    pub position: f64,
-    /// Force, N.
+    /// The force's white noise, standard deviation per component, N.
     pub force: f64,
 }
 
@@ -540,10 +537,7 @@ mod tests {
     use super::*;
 
     /// The tests' exact samples.
-    const QUIET: SensorNoise = SensorNoise {
-        position: 0.0,
-        force: 0.0,
-    };
+    const QUIET: SensorNoise = SensorNoise { force: 0.0 };
 
     /// A tool pressing still for 0.2 s (the push ramping 2 → 10 N), then
     /// sliding at constant speed over the top of a cylinder along y (radius
@@ -645,10 +639,7 @@ mod tests {
             }
         }
         let h = 10;
-        let noisy = SensorNoise {
-            position: 0.0,
-            force: 0.2,
-        };
+        let noisy = SensorNoise { force: 0.2 };
         let (k, ci, _) = compliance_stiffness(&t, &p, &f, (0, t.len() - 1, h), 0.01, noisy);
         let (naive, _, _) = compliance_stiffness(&t, &p, &f, (0, t.len() - 1, h), 0.01, QUIET);
         assert!(naive > 1.2 * 2e4, "{naive}");
