@@ -269,7 +269,7 @@ def test_a_sphere_is_fitted_from_its_path_and_normals(
     from segreplay.curved_fit import fit_curved_surface
 
     seg, centre = _sphere_segment(curved[1].contact_segments[0], side)
-    fit = fit_curved_surface(seg)
+    fit = fit_curved_surface(seg, default_settings()["normal_path"]["min_place_spread"])
     assert fit is not None and fit["shape"] == "sphere" and fit["side"] == side, fit
     assert abs(fit["radius"] - 0.2) <= 1e-9 and np.linalg.norm(np.asarray(fit["center"]) - centre) <= 1e-9
 

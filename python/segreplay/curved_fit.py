@@ -23,11 +23,7 @@ from numpy.typing import NDArray
 from .linalg import unit
 from .program import Segment
 
-__all__ = ["CYLINDER_RATIO", "MAX_RADIUS", "MIN_PLACE_SPREAD", "fit_curved_surface"]
-
-#: Smallest spread of the path (standard deviation along a tangent direction,
-#: m) that tells a curvature along it (the analysis's ``min_place_spread``).
-MIN_PLACE_SPREAD: float = 0.005
+__all__ = ["CYLINDER_RATIO", "MAX_RADIUS", "fit_curved_surface"]
 
 #: A path that spreads in two directions is a cylinder when its smaller
 #: principal curvature is below this share of the larger, else a sphere.
@@ -48,11 +44,11 @@ def _tangent_basis(n: _Array) -> tuple[_Array, _Array]:
 def _centre_radius(x: _Array, n: _Array, axis: _Array | None) -> tuple[_Array, float]:
     """Least squares of ``x_k = c + ρ n_k`` (across ``axis`` for a cylinder)."""
     proj = np.eye(3) if axis is None else np.eye(3) - np.outer(axis, axis)
-    rows = [np.hstack([proj, (proj @ nk)[:, None]]) for nk in n]
-    a = np.vstack(rows)
-    b = np.concatenate([proj @ xk for xk in x])
+    # Per sample the three rows [proj | proj n_k] = proj x_k, stacked.
+    a = np.hstack([np.tile(proj, (len(x), 1)), (n @ proj.T).reshape(-1, 1)])
+    b = (x @ proj.T).reshape(-1)
     sol, *_ = np.linalg.lstsq(a, b, rcond=None)
-    c, rho = sol[:3], float(sol[3])
+    c, rho = np.asarray(sol[:3], dtype=np.float64), float(sol[3])
     if axis is not None:
         # The point of the axis nearest the path's centre.
         m = x.mean(axis=0)
@@ -60,11 +56,14 @@ def _centre_radius(x: _Array, n: _Array, axis: _Array | None) -> tuple[_Array, f
     return c, rho
 
 
-def fit_curved_surface(segment: Segment) -> dict[str, Any] | None:
+def fit_curved_surface(segment: Segment, min_place_spread: float) -> dict[str, Any] | None:
     """The sphere or cylinder (DESIGN.md's environment form, without the
     contact parameters) a contact segment with a ``normal_path`` slid on, or
     ``None`` (no ``normal_path``, a path too short to tell a curvature, or a
-    radius above :data:`MAX_RADIUS`)."""
+    radius above :data:`MAX_RADIUS`). ``min_place_spread`` (m) is the
+    analysis setting ``normal_path.min_place_spread``: the smallest spread of
+    the path (standard deviation along a tangent direction) that tells a
+    curvature along it."""
     np_path = segment.normal_path
     if np_path is None or segment.normal is None or len(np_path.t) < 4:
         return None
@@ -77,7 +76,7 @@ def fit_curved_surface(segment: Segment) -> dict[str, Any] | None:
     u = (x - x.mean(axis=0)) @ basis
     g = (n - n.mean(axis=0)) @ basis
     evals, evecs = np.linalg.eigh(u.T @ u / len(u))
-    kept = [k for k in range(2) if evals[k] >= MIN_PLACE_SPREAD**2]
+    kept = [k for k in range(2) if evals[k] >= min_place_spread**2]
     if not kept:
         return None
     # The tilt's slopes along the kept principal directions of the place:

@@ -17,6 +17,7 @@ from .curved_fit import fit_curved_surface
 from .errors import DataError
 from .linalg import unit
 from .program import TaskProgram
+from .segmentation import default_settings
 from .sim import DEFAULTS, Environment
 
 __all__ = [
@@ -56,10 +57,12 @@ def demonstrated_environment(program: TaskProgram) -> dict[str, Any]:
     shape and side whose radii and axes (or centres) agree within 5 mm and 5°.
     """
     planes: list[dict[str, Any]] = []
+    settings = program.analysis.settings or default_settings()
+    spread = float(settings.get("normal_path", default_settings()["normal_path"])["min_place_spread"])
     for s in program.contact_segments:
         assert s.constrained_directions is not None and s.direction_stiffness is not None
         stiffness0 = float(s.direction_stiffness[0])
-        curved = fit_curved_surface(s)
+        curved = fit_curved_surface(s, spread)
         if curved is not None:
             if not any(_same_curved(curved, q) for q in planes):
                 planes.append(
